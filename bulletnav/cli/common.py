@@ -1,0 +1,162 @@
+"""What every subcommand shares: one-line errors, exit codes, clean JSON stdout.
+
+Exit codes (SPEC section 2): 0 success, 1 the work ran and found a failure,
+2 bad input. With --json exactly one JSON document reaches stdout: while a
+handler runs, file descriptor 1 is pointed at stderr, so library banners and
+stray prints (PyBullet writes some from C) cannot reach it.
+"""
+from __future__ import annotations
+
+import argparse
+import contextlib
+import json
+import math
+import os
+import sys
+from pathlib import Path
+from typing import Any, Iterator
+
+from bulletnav.errors import UserError
+
+EXIT_OK, EXIT_FAILURE, EXIT_BAD_INPUT = 0, 1, 2
+
+
+class ArgParser(argparse.ArgumentParser):
+    """argparse with a one-line error (argparse prints usage plus a line)."""
+
+    def error(self, message: str) -> None:  # type: ignore[override]
+        sys.stderr.write(f"{self.prog}: error: {message}\n")
+        raise SystemExit(EXIT_BAD_INPUT)
+
+
+class _Out:
+    """Where JSON goes: the real stdout, saved before fd 1 was redirected."""
+    stream = None
+
+
+@contextlib.contextmanager
+def stdout_to_stderr() -> Iterator[None]:
+    """Point fd 1 at stderr for the duration; JSON goes to the saved fd."""
+    sys.stdout.flush()
+    saved = os.dup(1)
+    os.dup2(2, 1)
+    _Out.stream = os.fdopen(os.dup(saved), "w", encoding="utf-8")
+    try:
+        yield
+    finally:
+        sys.stdout.flush()
+        os.dup2(saved, 1)
+        os.close(saved)
+        _Out.stream.flush()
+        _Out.stream.close()
+        _Out.stream = None
+
+
+def emit_json(doc: Any) -> None:
+    """Write one JSON document (sorted keys: same input, same bytes)."""
+    text = json.dumps(_clean(doc), sort_keys=True, indent=2) + "\n"
+    stream = _Out.stream or sys.stdout
+    stream.write(text)
+    stream.flush()
+
+
+def _clean(value: Any) -> Any:
+    """JSON has no NaN/inf; numpy scalars become Python numbers."""
+    if isinstance(value, dict):
+        return {str(k): _clean(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_clean(v) for v in value]
+    if hasattr(value, "item") and not isinstance(value, (str, bytes)):
+        value = value.item()
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    return value
+
+
+def run_handler(args: argparse.Namespace) -> int:
+    """Call args.func(args); UserError -> one line on stderr and exit 2."""
+    use_json = bool(getattr(args, "json", False))
+    try:
+        with (stdout_to_stderr() if use_json else contextlib.nullcontext()):
+            return int(args.func(args) or 0)
+    except UserError as err:
+        sys.stderr.write(f"bulletnav: error: {_one_line(str(err))}\n")
+        return EXIT_BAD_INPUT
+    except KeyboardInterrupt:
+        sys.stderr.write("bulletnav: interrupted\n")
+        return 130
+
+
+def _one_line(text: str) -> str:
+    return " ".join(text.split())
+
+
+# ---- option types that fail with a clean message ---------------------------
+
+def positive_float(text: str) -> float:
+    value = finite_float(text)
+    if value <= 0:
+        raise argparse.ArgumentTypeError(f"must be > 0, got {text!r}")
+    return value
+
+
+def finite_float(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not a number: {text!r}") from None
+    if not math.isfinite(value):
+        raise argparse.ArgumentTypeError(f"must be finite, got {text!r}")
+    return value
+
+
+def nonneg_int(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not an integer: {text!r}") from None
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"must be >= 0, got {text!r}")
+    return value
+
+
+def positive_int(text: str) -> int:
+    value = nonneg_int(text)
+    if value == 0:
+        raise argparse.ArgumentTypeError(f"must be > 0, got {text!r}")
+    return value
+
+
+def add_json(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--json", action="store_true", help="one JSON document on stdout")
+
+
+def add_seed(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--seed", type=nonneg_int, default=0, help="random seed (default 0)")
+
+
+def writable_path(path: str | Path, option: str) -> Path:
+    """Check an output path's folder exists and is writable; UserError otherwise."""
+    p = Path(path)
+    parent = p.parent if str(p.parent) else Path(".")
+    if not parent.is_dir():
+        raise UserError(f"{option} {p}: folder {parent} does not exist")
+    if not os.access(parent, os.W_OK):
+        raise UserError(f"{option} {p}: folder {parent} is not writable")
+    return p
+
+
+def atomic_write_bytes(path: str | Path, data: bytes) -> None:
+    """Write via a temporary file and rename: nothing half-written."""
+    p = Path(path)
+    tmp = p.with_name(f".{p.name}.tmp{os.getpid()}")
+    try:
+        tmp.write_bytes(data)
+        os.replace(tmp, p)
+    finally:
+        if tmp.exists():
+            tmp.unlink()
+
+
+def atomic_write_text(path: str | Path, text: str) -> None:
+    atomic_write_bytes(path, text.encode("utf-8"))

@@ -1,0 +1,43 @@
+"""`bulletnav world check|random|show`."""
+from __future__ import annotations
+
+from bulletnav.cli.common import add_json, add_seed, positive_int
+
+
+def register(sub) -> None:
+    world = sub.add_parser("world", help="world files: check, random, show")
+    wsub = world.add_subparsers(dest="world_command", metavar="ACTION", parser_class=type(world))
+    wsub.required = True
+
+    check = wsub.add_parser("check", help="validate world files")
+    check.add_argument("files", nargs="+", metavar="FILE")
+    add_json(check)
+    check.set_defaults(func=_check)
+
+    rnd = wsub.add_parser("random", help="write a random environment (paper section 4 rules)")
+    add_seed(rnd)
+    rnd.add_argument("--out", required=True, metavar="FILE", help="world file to write (.toml)")
+    rnd.add_argument("--objects", type=positive_int, default=None, metavar="K",
+                     help="number of objects placed before pruning")
+    add_json(rnd)
+    rnd.set_defaults(func=_random)
+
+    show = wsub.add_parser("show", help="draw a world top-down as PNG")
+    show.add_argument("file", metavar="FILE")
+    show.add_argument("--out", required=True, metavar="PNG")
+    show.set_defaults(func=_show)
+
+
+def _check(args) -> int:
+    from bulletnav.cli.world_check import check_command
+    return check_command(args)
+
+
+def _random(args) -> int:
+    from bulletnav.cli.world_make import random_command
+    return random_command(args)
+
+
+def _show(args) -> int:
+    from bulletnav.cli.world_make import show_command
+    return show_command(args)

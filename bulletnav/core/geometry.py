@@ -1,0 +1,151 @@
+"""Plane geometry shared by every layer: angles, poses, the world's footprints.
+
+Shapes2D packs a World's boxes (walls included) and cylinders into arrays so
+that distance and overlap tests are vectorised. Pure numpy.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import NamedTuple
+
+import numpy as np
+
+from bulletnav.core.world import World
+
+
+def wrap_angle(a):
+    """Angle(s) into [-pi, pi). Works on floats and arrays."""
+    return (np.asarray(a) + np.pi) % (2 * np.pi) - np.pi if isinstance(a, np.ndarray) \
+        else (a + math.pi) % (2 * math.pi) - math.pi
+
+
+class Pose2(NamedTuple):
+    x: float  # [m]
+    y: float  # [m]
+    theta: float  # [rad] heading, counter-clockwise from world x
+
+
+@dataclass(frozen=True)
+class Shapes2D:
+    """Footprints as arrays. Boxes: centre, half extents, yaw; cylinders: centre, radius."""
+    box_center: np.ndarray  # (B, 2) [m]
+    box_half: np.ndarray  # (B, 2) [m]
+    box_yaw: np.ndarray  # (B,) [rad]
+    box_height: np.ndarray  # (B,) [m]
+    box_smooth: np.ndarray  # (B,) bool: acoustic finish is smooth
+    cyl_center: np.ndarray  # (C, 2) [m]
+    cyl_radius: np.ndarray  # (C,) [m]
+    cyl_height: np.ndarray  # (C,) [m]
+    cyl_smooth: np.ndarray  # (C,) bool
+
+    @staticmethod
+    def from_world(world: World, walls: bool = True) -> "Shapes2D":
+        boxes = world.all_boxes() if walls else world.boxes
+        cyls = world.cylinders
+        return Shapes2D(
+            box_center=np.array([b.center for b in boxes], float).reshape(-1, 2),
+            box_half=np.array([b.size[:2] for b in boxes], float).reshape(-1, 2) / 2,
+            box_yaw=np.array([b.yaw for b in boxes], float),
+            box_height=np.array([b.size[2] for b in boxes], float),
+            box_smooth=np.array([b.surface == "smooth" for b in boxes], bool),
+            cyl_center=np.array([c.center for c in cyls], float).reshape(-1, 2),
+            cyl_radius=np.array([c.radius for c in cyls], float),
+            cyl_height=np.array([c.height for c in cyls], float),
+            cyl_smooth=np.array([c.surface == "smooth" for c in cyls], bool),
+        )
+
+    @property
+    def n_boxes(self) -> int:
+        return len(self.box_yaw)
+
+    @property
+    def n_cylinders(self) -> int:
+        return len(self.cyl_radius)
+
+
+def _to_box_frames(shapes: Shapes2D, points: np.ndarray) -> np.ndarray:
+    """Points (N, 2) in every box's own frame: (N, B, 2)."""
+    d = points[:, None, :] - shapes.box_center[None, :, :]
+    c, s = np.cos(shapes.box_yaw), np.sin(shapes.box_yaw)
+    return np.stack([c * d[..., 0] + s * d[..., 1], -s * d[..., 0] + c * d[..., 1]], axis=-1)
+
+
+def distance_to_boxes(shapes: Shapes2D, points: np.ndarray) -> np.ndarray:
+    """Distance (N, B) from each point to each box footprint (0 inside) [m]."""
+    local = _to_box_frames(shapes, np.asarray(points, float).reshape(-1, 2))
+    outside = np.maximum(np.abs(local) - shapes.box_half[None], 0.0)
+    return np.hypot(outside[..., 0], outside[..., 1])
+
+
+def distance_to_cylinders(shapes: Shapes2D, points: np.ndarray) -> np.ndarray:
+    """Distance (N, C) from each point to each cylinder footprint (0 inside) [m]."""
+    p = np.asarray(points, float).reshape(-1, 2)
+    d = np.linalg.norm(p[:, None, :] - shapes.cyl_center[None], axis=-1)
+    return np.maximum(d - shapes.cyl_radius[None], 0.0)
+
+
+def clearance(shapes: Shapes2D, points: np.ndarray) -> np.ndarray:
+    """Distance (N,) from each point to the nearest object [m]; inf if none."""
+    p = np.asarray(points, float).reshape(-1, 2)
+    parts = [distance_to_boxes(shapes, p), distance_to_cylinders(shapes, p)]
+    alld = np.concatenate(parts, axis=1)
+    return alld.min(axis=1) if alld.shape[1] else np.full(len(p), np.inf)
+
+
+def rect_corners(pose: Pose2, length: float, width: float, forward_offset: float = 0.0) -> np.ndarray:
+    """Corners (4, 2) of a rectangle length x width [m] whose centre sits
+    forward_offset [m] ahead of the pose along its heading."""
+    c, s = math.cos(pose.theta), math.sin(pose.theta)
+    cx, cy = pose.x + c * forward_offset, pose.y + s * forward_offset
+    hl, hw = length / 2, width / 2
+    local = np.array([(hl, hw), (-hl, hw), (-hl, -hw), (hl, -hw)])
+    return np.column_stack([cx + c * local[:, 0] - s * local[:, 1],
+                            cy + s * local[:, 0] + c * local[:, 1]])
+
+
+def _sat_overlap(a: np.ndarray, b: np.ndarray) -> bool:
+    """Separating-axis test for two convex quadrilaterals (4, 2) each."""
+    for poly in (a, b):
+        edges = np.roll(poly, -1, axis=0) - poly
+        for ex, ey in edges:
+            axis = np.array([-ey, ex])
+            pa, pb = a @ axis, b @ axis
+            if pa.max() < pb.min() or pb.max() < pa.min():
+                return False
+    return True
+
+
+def _box_corners(shapes: Shapes2D, i: int) -> np.ndarray:
+    c, s = math.cos(shapes.box_yaw[i]), math.sin(shapes.box_yaw[i])
+    hx, hy = shapes.box_half[i]
+    local = np.array([(hx, hy), (-hx, hy), (-hx, -hy), (hx, -hy)])
+    return shapes.box_center[i] + local @ np.array([[c, s], [-s, c]])
+
+
+def rect_collides(shapes: Shapes2D, corners: np.ndarray) -> bool:
+    """Does the rectangle with corners (4, 2) overlap any object footprint?"""
+    centre = corners.mean(axis=0)
+    reach = np.linalg.norm(corners - centre, axis=1).max()
+    for i in range(shapes.n_boxes):
+        if np.linalg.norm(shapes.box_center[i] - centre) > reach + np.linalg.norm(shapes.box_half[i]):
+            continue  # too far apart to touch
+        if _sat_overlap(corners, _box_corners(shapes, i)):
+            return True
+    if shapes.n_cylinders:
+        # circle vs rectangle: distance from the centre to the rectangle <= r
+        edge = corners[1] - corners[0]
+        yaw = math.atan2(edge[1], edge[0]) + math.pi
+        rect = Shapes2D(centre[None], np.array([[np.linalg.norm(corners[0] - corners[1]) / 2,
+                                                  np.linalg.norm(corners[1] - corners[2]) / 2]]),
+                        np.array([yaw]), np.zeros(1), np.zeros(1, bool),
+                        np.zeros((0, 2)), np.zeros(0), np.zeros(0), np.zeros(0, bool))
+        d = distance_to_boxes(rect, shapes.cyl_center)[:, 0]
+        if np.any(d <= shapes.cyl_radius):
+            return True
+    return False
+
+
+def disc_collides(shapes: Shapes2D, xy, radius: float) -> bool:
+    """Does a disc of radius [m] at xy touch any object footprint?"""
+    return bool(clearance(shapes, np.asarray(xy, float)[None])[0] <= radius)

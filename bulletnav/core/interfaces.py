@@ -1,0 +1,77 @@
+"""The contracts between layers: robot commands, observations, step records.
+
+Pure data (NamedTuples and frozen dataclasses) so that every layer can name
+them without importing a simulator, torch or rerun.
+
+Frames: world angles are counter-clockwise from world x [rad]. "Goal frame"
+angles are relative to the direction from the robot to the goal (0 = straight
+at the goal, positive = counter-clockwise/left), which is how the paper's
+inputs and outputs are ordered.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import NamedTuple, Protocol
+
+import numpy as np
+
+from bulletnav.core.geometry import Pose2
+
+
+class TricycleCommand(NamedTuple):
+    steer: float  # [rad] front wheel angle, + turns left, |steer| <= 45 deg
+    speed: float  # [m/s] forward speed of the rear axle centre
+
+
+class PointCommand(NamedTuple):
+    direction: float  # [rad] world direction of motion
+    step: float  # [m] length of the step
+
+
+class Robot(Protocol):
+    """What an episode needs of a robot (PyBullet tricycle, kinematic tricycle, point)."""
+    kind: str  # "tricycle" | "point"
+
+    def reset(self, pose: Pose2) -> None: ...
+    def apply(self, command, dt: float) -> None: ...  # advance dt [s] (point robot: one step)
+    def true_pose(self) -> Pose2: ...
+    def odom_pose(self) -> Pose2: ...  # what dead reckoning believes (= truth where exact)
+    def in_collision(self) -> bool: ...
+    def sonar_position(self) -> tuple[float, float, float]: ...  # true world x, y, z [m]
+    def state(self) -> dict[str, float]: ...  # steering angle, wheel speeds... for records
+
+
+class Observation(NamedTuple):
+    """What a navigator sees at one step (from the pose the robot believes)."""
+    ranges: np.ndarray  # (24,) [m] sector ranges from the goal direction, inf = no echo
+    goal_distance: float  # [m]
+    goal_bearing: float  # [rad] goal direction relative to the robot heading
+    pose: Pose2  # the believed pose (odometry or truth)
+    goal: tuple[float, float]  # [m]
+
+
+@dataclass(frozen=True)
+class SonarRays:
+    """The rays of one scan, for records and recordings (true world frame)."""
+    origins: np.ndarray  # (N, 3) [m]
+    ends: np.ndarray  # (N, 3) [m] where the ray stopped (hit point or max range)
+    echo: np.ndarray  # (N,) bool: this ray returned an echo
+    sector: np.ndarray  # (N,) int: the 15 deg sector (0..23 from the goal direction)
+
+
+@dataclass
+class StepRecord:
+    """Everything about one control step, for metrics, recordings and datasets."""
+    step: int
+    time: float  # [s] simulated
+    true_pose: Pose2
+    odom_pose: Pose2
+    ranges: np.ndarray  # (24,) [m]
+    inputs: np.ndarray | None = None  # net inputs (24 transformed ranges [+ context])
+    context: np.ndarray | None = None
+    outputs: np.ndarray | None = None  # net or teacher output activations
+    command: tuple[float, float] = (0.0, 0.0)  # TricycleCommand or PointCommand
+    clearance: float = float("inf")  # [m] true distance robot footprint -> nearest object
+    robot_state: dict[str, float] = field(default_factory=dict)
+    rays: SonarRays | None = None
+    event: str = ""  # "", "collision", "goal", "failure"

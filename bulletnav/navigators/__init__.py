@@ -1,0 +1,1 @@
+"""Navigators: the one thing that decides. See base.py for the protocol."""
