@@ -75,3 +75,21 @@ class StepRecord:
     robot_state: dict[str, float] = field(default_factory=dict)
     rays: SonarRays | None = None
     event: str = ""  # "", "collision", "goal", "failure"
+
+
+# ---- sector conventions shared by sonar, representations, teachers and nets ----
+# Input sector k (0..23) covers goal-frame angles [k*15 deg, (k+1)*15 deg),
+# counter-clockwise from the goal direction, so its mirror image is 23 - k.
+# Output unit k (0..11) of the point-robot nets is the direction k*30 deg in
+# the goal frame (mirror: -k mod 12). Steering unit j (0..6) of the tricycle
+# net is the steering angle -45 + 15*j deg (mirror: 6 - j).
+N_SECTORS = 24
+SECTOR_WIDTH = 2 * np.pi / N_SECTORS  # [rad] 15 deg
+N_DIRECTIONS = 12
+DIRECTION_STEP = 2 * np.pi / N_DIRECTIONS  # [rad] 30 deg
+STEER_ANGLES = np.deg2rad(np.arange(-45.0, 45.1, 15.0))  # (7,) [rad]
+
+
+def sector_start_angles() -> np.ndarray:
+    """Goal-frame angle [rad] where each of the 24 input sectors begins."""
+    return np.arange(N_SECTORS) * SECTOR_WIDTH
