@@ -1,0 +1,29 @@
+# Two commands do all the set-up on a fresh clone (see README):
+#   make lab    creates .venv, installs bulletnav, runs the laboratory experiment
+#   make test   creates .venv, installs bulletnav with test tools, runs the suite
+PYTHON ?= python3
+VENV ?= .venv
+BIN := $(VENV)/bin
+
+.PHONY: setup lab test test-all bench
+
+$(BIN)/bulletnav: pyproject.toml
+	$(PYTHON) -m venv $(VENV)
+	$(BIN)/pip install -q --upgrade pip
+	# torch>=2.2,<2.14 (pyproject) resolves to the CPU build here
+	$(BIN)/pip install -q -e '.[dev,dask]'
+	touch $@
+
+setup: $(BIN)/bulletnav
+
+lab: setup
+	$(BIN)/bulletnav lab --record-dir out/lab/recordings --out out/lab
+
+test: setup
+	$(BIN)/python -m pytest -q -p no:cacheprovider
+
+test-all: setup
+	$(BIN)/python -m pytest -q -p no:cacheprovider -m ''
+
+bench: setup
+	$(BIN)/python bench/run_all.py
