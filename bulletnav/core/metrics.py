@@ -1,0 +1,168 @@
+"""Outcomes, rates with Wilson intervals, undulations and path measures (SPEC section 3).
+
+Pure numpy. Everything here works on plain arrays of positions so that the
+same numbers come out of a live episode, a results file or a recording.
+
+Undulations (paper section 4): at each step the direction of motion is
+compared with the previous one; within +-15 deg the robot went straight,
+otherwise it turned left or right. A left turn followed in the very next step
+by a right turn (or back) is one undulation. The paper quotes them "for a
+step-length of 0.06 m". We count turns on the trajectory's own control steps
+(a 0.06 m point-robot step, a 0.2 m context step, a 0.2 s tricycle step) and
+then normalise by the number of 0.06 m steps the path length amounts to:
+
+    undulations_per_1000 = 1000 * undulations / (path_length / 0.06)
+
+For the paper's reactive runs (0.06 m steps) this is exactly undulations per
+1000 steps. Resampling a 0.2 m path at 0.06 m was rejected: the resampled
+path is straight between the original vertices, so two turns are never in
+successive steps and every zig-zag would vanish. Steps shorter than
+MIN_MOTION (a robot pushing against an object, or standing) have no
+direction and are left out of the turn sequence.
+"""
+from __future__ import annotations
+
+import math
+from typing import Iterable, Sequence
+
+import numpy as np
+
+OUTCOMES = ("success", "collision", "failure")
+GOAL_TOLERANCE = {"point": 0.15, "tricycle": 0.3}  # [m] SPEC section 3
+UNDULATION_STEP = 0.06  # [m] the step length undulations are quoted for
+STRAIGHT_TOLERANCE = math.radians(15.0)  # [rad] within this the robot "moved straight"
+MIN_MOTION = 1e-3  # [m] a step shorter than this has no direction of motion
+WILSON_Z = 1.959963984540054  # two-sided 95 %
+
+
+def goal_tolerance(robot_kind: str) -> float:
+    """Distance [m] within which the goal counts as reached for this robot."""
+    try:
+        return GOAL_TOLERANCE[robot_kind]
+    except KeyError:
+        raise ValueError(f"robot kind must be one of {sorted(GOAL_TOLERANCE)}: {robot_kind!r}") from None
+
+
+def outcome(reached: bool, contact: bool) -> str:
+    """Any contact is a collision, even at the goal; else success if reached; else failure."""
+    if contact:
+        return "collision"
+    return "success" if reached else "failure"
+
+
+def wilson_interval(k: int, n: int, z: float = WILSON_Z) -> tuple[float, float]:
+    """95 % Wilson score interval for k successes in n trials; (0, 1) when n = 0."""
+    if n < 0 or not 0 <= k <= n:
+        raise ValueError(f"need 0 <= k <= n, got k={k}, n={n}")
+    if n == 0:
+        return (0.0, 1.0)
+    p = k / n
+    denom = 1 + z * z / n
+    centre = (p + z * z / (2 * n)) / denom
+    half = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / denom
+    return (max(0.0, centre - half), min(1.0, centre + half))
+
+
+def rates(outcomes: Iterable[str]) -> dict[str, object]:
+    """Counts, rates in [0, 1] and Wilson intervals of success, collision and failure."""
+    values = list(outcomes)
+    bad = [o for o in values if o not in OUTCOMES]
+    if bad:
+        raise ValueError(f"unknown outcome {bad[0]!r}; expected one of {OUTCOMES}")
+    n = len(values)
+    doc: dict[str, object] = {"runs": n}
+    for name in OUTCOMES:
+        k = values.count(name)
+        doc[f"{name}_rate"] = k / n if n else 0.0
+        doc[f"{name}_interval"] = list(wilson_interval(k, n))
+    return doc
+
+
+def _positions(xy: Sequence) -> np.ndarray:
+    p = np.asarray(xy, float).reshape(-1, 2)
+    if not np.all(np.isfinite(p)):
+        raise ValueError("positions must be finite")
+    return p
+
+
+def path_length(xy: Sequence) -> float:
+    """Length [m] of the polyline through the positions (N, 2)."""
+    p = _positions(xy)
+    return float(np.linalg.norm(np.diff(p, axis=0), axis=1).sum()) if len(p) > 1 else 0.0
+
+
+def path_ratio(xy: Sequence, goal: Sequence[float]) -> float:
+    """Path length over the straight-line distance from the first position to the goal."""
+    p = _positions(xy)
+    direct = float(np.hypot(*(np.asarray(goal, float) - p[0])))
+    return path_length(p) / direct if direct > 0 else float("inf")
+
+
+def turn_signs(xy: Sequence) -> np.ndarray:
+    """Per moving step after the first: +1 left turn, -1 right turn, 0 straight."""
+    d = np.diff(_positions(xy), axis=0)
+    d = d[np.hypot(d[:, 0], d[:, 1]) >= MIN_MOTION]
+    if len(d) < 2:
+        return np.zeros(0, int)
+    heading = np.arctan2(d[:, 1], d[:, 0])
+    change = (np.diff(heading) + np.pi) % (2 * np.pi) - np.pi
+    signs = np.where(change > STRAIGHT_TOLERANCE, 1, np.where(change < -STRAIGHT_TOLERANCE, -1, 0))
+    return signs.astype(int)
+
+
+def count_undulations(signs: Sequence[int]) -> int:
+    """Left turn then right turn (or right then left) in two successive steps."""
+    s = np.asarray(signs, int)
+    return int(np.count_nonzero(s[1:] * s[:-1] < 0)) if len(s) > 1 else 0
+
+
+def undulations(xy: Sequence) -> int:
+    """Number of undulations along a trajectory of positions (N, 2)."""
+    return count_undulations(turn_signs(xy))
+
+
+def undulations_per_1000(xy: Sequence, step: float = UNDULATION_STEP) -> float:
+    """Undulations per 1000 steps of `step` metres (see the module docstring)."""
+    length = path_length(xy)
+    if length <= 0:
+        return 0.0
+    return 1000.0 * undulations(xy) / (length / step)
+
+
+def pooled_undulations_per_1000(counts: Sequence[int], lengths: Sequence[float],
+                                step: float = UNDULATION_STEP) -> float:
+    """Undulations per 1000 0.06 m-steps over several trajectories together
+    (total undulations over total equivalent steps), 0 if there is no path."""
+    total = float(np.sum(lengths))
+    return 1000.0 * float(np.sum(counts)) / (total / step) if total > 0 else 0.0
+
+
+def min_clearance(clearances: Sequence[float]) -> float:
+    """Smallest footprint-to-object distance [m] over a run; inf when nothing is near."""
+    c = np.asarray(clearances, float)
+    return float(c.min()) if c.size else float("inf")
+
+
+def drift(true_xy: Sequence[float], odom_xy: Sequence[float]) -> float:
+    """Distance [m] between where the robot is and where it believes it is."""
+    t, o = np.asarray(true_xy, float)[:2], np.asarray(odom_xy, float)[:2]
+    return float(np.hypot(*(t - o)))
+
+
+def summary(runs: Sequence[dict]) -> dict[str, object]:
+    """Aggregate run JSON documents (SPEC section 2) into rates and undulations.
+
+    Runs whose "outcome" is "error" (a run that raised or whose worker died)
+    are counted in "errors" and left out of the rates. Undulations are pooled
+    over the successful runs, as in the paper ("for the successful
+    trajectories"): total undulations over total 0.06 m-equivalent steps.
+    """
+    done = [r for r in runs if r.get("outcome") in OUTCOMES]
+    doc = rates(r["outcome"] for r in done)
+    ok = [r for r in done if r["outcome"] == "success"]
+    doc["undulations_per_1000"] = pooled_undulations_per_1000(
+        [r["undulations"] for r in ok], [r["path_length"] for r in ok])
+    doc["errors"] = len(runs) - len(done)
+    for name in OUTCOMES:
+        doc[f"{name}_count"] = sum(r["outcome"] == name for r in done)
+    return doc
