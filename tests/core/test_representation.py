@@ -1,0 +1,125 @@
+"""Equations 1-4, the codings, the context carry-over and the mirror images."""
+import math
+
+import numpy as np
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from bulletnav.core import representation as rep
+from bulletnav.core.geometry import wrap_angle
+from bulletnav.core.interfaces import N_SECTORS, SECTOR_WIDTH, STEER_ANGLES
+
+angles = st.floats(-math.pi, math.pi, allow_nan=False)
+vec24 = st.lists(st.floats(-2.0, 2.0, allow_nan=False), min_size=24, max_size=24).map(np.array)
+vec12 = st.lists(st.floats(0.0, 2.0, allow_nan=False), min_size=12, max_size=12).map(np.array)
+
+
+def test_range_transform_goal_far_and_near():
+    r = np.array([0.3, 0.99, 1.0, 1.2, np.inf] + [np.inf] * 19)
+    far = rep.transform_ranges(r, goal_distance=5.0, max_range=1.0)
+    assert np.allclose(far[:5], [0.3 - 1.0, 0.99 - 1.0, 0.0, 1.0, 1.0])
+    near = rep.transform_ranges(r, goal_distance=0.5, max_range=1.0)  # R_r = 0.5
+    assert np.allclose(near[:5], [0.3 - 0.5, 1.0, 1.0, 1.0, 1.0])
+    assert rep.reactive_range(0.5, 1.0) == 0.5 and rep.reactive_range(3.0, 1.5) == 1.5
+
+
+@given(angles)
+def test_decode_encoded_direction(a):
+    k = rep.direction_index(a)  # the output direction nearest to a
+    grid = float(wrap_angle(k * math.pi / 6))
+    assert math.isclose(rep.decode_direction(rep.encode_direction(grid)), grid, abs_tol=1e-12)
+    # an off-grid angle decodes to its nearest output direction
+    assert math.isclose(rep.decode_direction(rep.encode_direction(a)), grid, abs_tol=1e-12) \
+        or abs(abs(float(wrap_angle(a - grid))) - math.pi / 12) < 1e-9
+
+
+def test_direction_code_is_circular_gaussian():
+    code = rep.encode_direction(0.0)
+    assert code[0] == 1.0 and math.isclose(code[1], code[11])
+    assert math.isclose(code[1], math.exp(-0.5 * 4.0))  # 30 deg = 2 sigma
+    assert np.allclose(rep.encode_direction(math.pi), np.roll(code, 6))
+
+
+@given(st.integers(0, 6))
+def test_decode_encoded_steer(j):
+    assert rep.decode_steer(rep.encode_steer(STEER_ANGLES[j])) == STEER_ANGLES[j]
+    assert rep.encode_steer(STEER_ANGLES[j])[j] == 1.0
+
+
+@given(vec24, vec12, st.lists(st.floats(0, 1), min_size=7, max_size=7).map(np.array))
+def test_mirroring_twice_is_identity(x, c, s):
+    assert np.array_equal(rep.mirror_inputs(rep.mirror_inputs(x)), x)
+    assert np.array_equal(rep.mirror_context(rep.mirror_context(c)), c)
+    assert np.array_equal(rep.mirror_steer(rep.mirror_steer(s)), s)
+
+
+@given(angles)
+@settings(max_examples=50)
+def test_mirror_of_a_code_is_the_code_of_the_mirror_angle(a):
+    assert np.allclose(rep.mirror_directions(rep.encode_direction(a)), rep.encode_direction(-a))
+    steer = float(np.clip(a, -math.pi / 4, math.pi / 4))
+    assert np.allclose(rep.mirror_steer(rep.encode_steer(steer)), rep.encode_steer(-steer))
+
+
+def _sector_of(angle):
+    return int(((angle % (2 * math.pi)) // SECTOR_WIDTH)) % N_SECTORS
+
+
+@given(st.floats(0.05, 14.95))
+def test_mirror_inputs_maps_sector_of_angle_to_sector_of_minus_angle(deg):
+    for k in range(N_SECTORS):
+        a = math.radians(15 * k + deg)
+        assert 23 - _sector_of(a) == _sector_of(-a)
+
+
+def _sector_ranges(robot, goal, points):
+    """Min range per goal-frame 15 deg sector of a point cloud (an independent caster)."""
+    d = points - robot
+    bearing = math.atan2(goal[1] - robot[1], goal[0] - robot[0])
+    ang = (np.arctan2(d[:, 1], d[:, 0]) - bearing) % (2 * math.pi)
+    out = np.full(N_SECTORS, np.inf)
+    np.minimum.at(out, (ang // SECTOR_WIDTH).astype(int) % N_SECTORS, np.hypot(d[:, 0], d[:, 1]))
+    return out
+
+
+@given(st.floats(-math.pi, math.pi), st.floats(-3, 3), st.floats(-3, 3), st.integers(0, 10_000))
+@settings(max_examples=40)
+def test_rotating_the_scene_with_its_goal_leaves_inputs_unchanged(rot, tx, ty, seed):
+    rng = np.random.default_rng(seed)
+    pts, robot, goal = rng.uniform(-2, 2, (60, 2)), np.zeros(2), rng.uniform(-3, 3, 2)
+    c, s = math.cos(rot), math.sin(rot)
+    R = np.array([[c, -s], [s, c]])
+    move = lambda p: p @ R.T + np.array([tx, ty])  # noqa: E731
+    dg = float(np.linalg.norm(goal))
+    a = rep.transform_ranges(_sector_ranges(robot, goal, pts), dg, 1.0)
+    b = rep.transform_ranges(_sector_ranges(move(robot), move(goal), move(pts)), dg, 1.0)
+    # points on a sector boundary may fall either side after rounding: compare robustly
+    assert np.mean(np.isclose(a, b, atol=1e-9)) > 0.9
+
+
+def test_rotate_context_exact_shift_and_interpolation():
+    c = rep.encode_direction(math.radians(60))
+    # goal direction turned +30 deg: the same world direction is now at 30 deg
+    assert np.allclose(rep.rotate_context(c, math.radians(30)), rep.encode_direction(math.radians(30)))
+    half = rep.rotate_context(c, math.radians(15))
+    assert np.allclose(half, 0.5 * (c + np.roll(c, -1)))
+    assert np.array_equal(rep.rotate_context(c, 0.0), c)
+
+
+@given(vec12, st.floats(-math.pi, math.pi))
+def test_rotate_context_mirrors_with_negated_delta(c, delta):
+    left = rep.mirror_context(rep.rotate_context(c, delta))
+    right = rep.rotate_context(rep.mirror_context(c), -delta)
+    assert np.allclose(left, right)
+
+
+def test_next_context_equation_4():
+    o = rep.encode_direction(math.radians(90))
+    delta = math.radians(30)
+    psi = rep.point_context_angle(o, delta)
+    assert math.isclose(psi, math.radians(60))
+    c1 = rep.next_context(rep.zero_context(), delta, psi)
+    assert np.allclose(c1, rep.encode_direction(math.radians(60)))
+    c2 = rep.next_context(c1, 0.0, 0.0)
+    assert np.allclose(c2, 0.3 * c1 + rep.encode_direction(0.0))
+    assert math.isclose(rep.tricycle_context_angle(1.0, 0.25), 0.75)
