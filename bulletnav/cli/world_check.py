@@ -1,0 +1,36 @@
+"""`bulletnav world check FILE... [--json]`: validate world files (SPEC section 1).
+
+Human output goes to stderr: one line per problem, then `ok FILE: ...` for
+each valid file. Exit 0 when every file is valid, 2 otherwise (bad input).
+--json: {"valid": bool, "files": [{"file", "valid", "errors", "boxes",
+"cylinders", "tasks"}]}; the counts are null for an invalid file.
+"""
+from __future__ import annotations
+
+import sys
+
+from bulletnav.cli.common import EXIT_BAD_INPUT, EXIT_OK, emit_json
+from bulletnav.core.worldfile import inspect_world
+
+
+def check_file(path: str) -> dict:
+    """The JSON entry of one file; never raises for a bad or unreadable file."""
+    problems, world = inspect_world(path)
+    counts = ((len(world.boxes), len(world.cylinders), len(world.tasks))
+              if world is not None else (None, None, None))
+    return {"file": str(path), "valid": not problems, "errors": problems,
+            "boxes": counts[0], "cylinders": counts[1], "tasks": counts[2]}
+
+
+def check_command(args) -> int:
+    results = [check_file(path) for path in args.files]
+    for entry in results:
+        for line in entry["errors"]:
+            sys.stderr.write(line + "\n")
+        if entry["valid"]:
+            sys.stderr.write(f"ok {entry['file']}: {entry['boxes']} boxes, "
+                             f"{entry['cylinders']} cylinders, {entry['tasks']} tasks\n")
+    all_valid = all(entry["valid"] for entry in results)
+    if getattr(args, "json", False):
+        emit_json({"valid": all_valid, "files": results})
+    return EXIT_OK if all_valid else EXIT_BAD_INPUT
