@@ -1,0 +1,155 @@
+"""The trainer's rules as programs: the colour rule (section 3) and the
+context rule (section 5). The tricycle teacher is in core/teacher_tricycle.py.
+
+Candidate directions are the 12 output directions, 30k deg in the goal frame.
+Direction k lies on the boundary between input sectors 2k-1 and 2k (sector s
+covers [15s, 15s+15) deg), so its *gap* to sector s is the number of whole
+15 deg sectors between the direction and the near edge of s:
+(s - 2k) mod 24 counter-clockwise, (2k - 1 - s) mod 24 clockwise, the
+smaller of the two. Its two flanking sectors have gap 0.
+
+Colour rule. A sector is occupied when its range r <= R_r = min(d_g, R_x);
+its colour sets the gap the motion must keep from it: blue (R_r >= r >=
+R_x/2) 1 sector, green (R_x/2 > r >= R_x/4) 2, yellow (r < R_x/4) 3. The
+*shortfall* of direction k is max over occupied s of (need_s - gap(k, s))
+(-inf with nothing occupied); k satisfies the rule when shortfall <= 0.
+
+Reactive choice: of the satisfying directions, the one closest to the goal
+direction. Ties (+-30k deg) go to the direction with more *slack* (the
+smallest gap - need over occupied sectors, larger is roomier), then to the
+left (counter-clockwise). When none satisfies, the direction of least
+shortfall: minimising the largest shortfall puts the motion midway between
+the demands of the occupied sectors on either side of the best free sector
+(the compromise of section 3); ties again closest to the goal, then left.
+
+Context rule (Borenstein and Koren 1991, Slack 1993): the first time the
+goal direction is blocked the reactive choice sets a side, +1 (go left,
+counter-clockwise, keeping the object on the right) or -1; 180 deg counts as
+left. While the goal direction stays blocked, the teacher sweeps from the
+goal direction towards that side only (30, 60, ... 330 deg for the left,
+mirrored for the right) and takes the first satisfying direction; with none,
+the least shortfall in the same sweep order. The side is released when the
+goal direction satisfies the rule again (the way to the goal is free).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from bulletnav.core.interfaces import N_DIRECTIONS, N_SECTORS
+from bulletnav.core.representation import reactive_range
+
+BLUE, GREEN, YELLOW = 1, 2, 3  # the gap in sectors each colour demands
+
+
+def _gap_table() -> np.ndarray:
+    k = np.arange(N_DIRECTIONS)[:, None]
+    s = np.arange(N_SECTORS)[None, :]
+    return np.minimum((s - 2 * k) % N_SECTORS, (2 * k - 1 - s) % N_SECTORS)
+
+
+GAPS = _gap_table()  # (12, 24) sectors between direction k and sector s
+# |angle| to the goal direction in 30 deg steps, exact integers so that +-30k tie
+_ABS_STEPS = np.minimum(np.arange(N_DIRECTIONS), N_DIRECTIONS - np.arange(N_DIRECTIONS))
+
+
+def colours(ranges: np.ndarray, goal_distance: float, max_range: float) -> np.ndarray:
+    """(24,) int: 0 free, 1 blue, 2 green, 3 yellow (section 3)."""
+    r = np.asarray(ranges, float)
+    need = np.where(r < max_range / 4, YELLOW, np.where(r < max_range / 2, GREEN, BLUE))
+    return np.where(r <= reactive_range(goal_distance, max_range), need, 0)
+
+
+def shortfall(need: np.ndarray) -> np.ndarray:
+    """(12,) how many sectors each direction lacks of the colour rule (<= 0: satisfied).
+
+    A direction whose two flanking sectors are both occupied points into an
+    object rather than into a free sector: it gets N_SECTORS more, so that a
+    compromise always lies in a free sector when there is one."""
+    occ = need > 0
+    if not occ.any():
+        return np.full(N_DIRECTIONS, -np.inf)
+    short = (need[occ][None, :] - GAPS[:, occ]).max(axis=1).astype(float)
+    k = np.arange(N_DIRECTIONS)
+    return short + N_SECTORS * (occ[2 * k - 1] & occ[2 * k])
+
+
+def slack(need: np.ndarray) -> np.ndarray:
+    """(12,) the smallest (gap - need) over occupied sectors; larger is roomier."""
+    return -shortfall(need)
+
+
+def _left_first(k: np.ndarray) -> np.ndarray:
+    """0 for directions on the left (0 < angle <= 180 deg), 1 otherwise (tie-break key)."""
+    return np.where((k > 0) & (k <= N_DIRECTIONS // 2), 0, 1)
+
+
+def reactive_choice(need: np.ndarray) -> int:
+    """Output direction index chosen by the colour rule (see the module docstring)."""
+    short = shortfall(need)
+    k = np.arange(N_DIRECTIONS)
+    if (short <= 0).any():
+        cand = k[short <= 0]
+        keys = (_left_first(cand), -slack(need)[cand], _ABS_STEPS[cand])
+    else:
+        cand = k
+        keys = (_left_first(cand), _ABS_STEPS[cand], short[cand])
+    return int(cand[np.lexsort(keys)[0]])  # lexsort: last key is the primary one
+
+
+def sweep_order(side: int) -> np.ndarray:
+    """Directions from the goal towards one side: 0, 1, 2, ... 11 (left) or 0, 11, 10, ... (right)."""
+    return (side * np.arange(N_DIRECTIONS)) % N_DIRECTIONS
+
+
+def swept_choice(need: np.ndarray, side: int) -> int:
+    """First satisfying direction sweeping from the goal towards side; else least shortfall."""
+    order = sweep_order(side)
+    short = shortfall(need)[order]
+    ok = np.flatnonzero(short <= 0)
+    return int(order[ok[0]] if len(ok) else order[int(np.argmin(short))])
+
+
+def side_of(k: int) -> int:
+    """+1 for directions on the left (0 < angle <= 180 deg), -1 on the right, 0 ahead."""
+    return 0 if k == 0 else (1 if k <= N_DIRECTIONS // 2 else -1)
+
+
+@dataclass(frozen=True)
+class ReactiveTeacher:
+    """Section 3: the colour rule applied to one situation."""
+    max_range: float  # [m] R_x
+
+    def __post_init__(self) -> None:
+        if not self.max_range > 0:
+            raise ValueError(f"max_range must be > 0: {self.max_range}")
+
+    def choose(self, ranges: np.ndarray, goal_distance: float) -> int:
+        """Output direction index (goal frame) for 24 goal-frame ranges [m]."""
+        return reactive_choice(colours(ranges, goal_distance, self.max_range))
+
+
+class ContextTeacher:
+    """Section 5: the colour rule plus a side decision kept until the goal is free."""
+
+    def __init__(self, max_range: float) -> None:
+        if not max_range > 0:
+            raise ValueError(f"max_range must be > 0: {max_range}")
+        self.max_range = float(max_range)  # [m] R_x
+        self.side = 0  # +1 keep going left, -1 right, 0 no decision in force
+
+    def reset(self) -> None:
+        self.side = 0
+
+    def choose(self, ranges: np.ndarray, goal_distance: float) -> int:
+        """Output direction index (goal frame); updates the side decision."""
+        need = colours(ranges, goal_distance, self.max_range)
+        if shortfall(need)[0] <= 0:
+            self.side = 0  # the way to the goal is free again
+            return 0
+        if self.side == 0:
+            k = reactive_choice(need)
+            self.side = side_of(k) or 1
+            return k
+        return swept_choice(need, self.side)

@@ -1,0 +1,125 @@
+"""The colour rule and the context rule on hand-made sector patterns."""
+import numpy as np
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from bulletnav.core import teachers as T
+from bulletnav.core.representation import mirror_inputs
+
+RX = 1.0
+BLUE_R, GREEN_R, YELLOW_R = 0.8, 0.4, 0.2  # ranges of each colour for R_x = 1 m
+
+
+def scene(**sectors):
+    """24 ranges: inf everywhere except sectors given as s<k>=range."""
+    r = np.full(24, np.inf)
+    for key, value in sectors.items():
+        r[int(key[1:])] = value
+    return r
+
+
+def choose(r, dg=5.0):
+    return T.ReactiveTeacher(RX).choose(r, dg)
+
+
+def test_colours_follow_the_reactive_range():
+    r = scene(s0=0.9, s1=0.5, s2=0.49, s3=0.25, s4=0.24, s5=1.01)
+    assert list(T.colours(r, 5.0, RX)[:6]) == [1, 1, 2, 2, 3, 0]
+    assert list(T.colours(r, 0.45, RX)[:6]) == [0, 0, 0, 2, 3, 0]  # beyond the goal: ignored
+
+
+def test_free_way_goes_to_the_goal():
+    assert choose(scene()) == 0
+    assert choose(scene(s6=0.3, s18=0.2)) == 0  # objects to the sides keep their distance
+
+
+def test_blue_keeps_one_sector():
+    # blue over [0, 30) deg: 30 deg touches it, -30 deg keeps 2 sectors
+    assert choose(scene(s0=BLUE_R, s1=BLUE_R)) == 11
+    # blue at [30, 45): 30 deg touches it, 0 keeps one sector
+    assert choose(scene(s2=BLUE_R)) == 0
+
+
+def test_green_keeps_two_sectors_and_yellow_three():
+    # green at [15, 30): 0 deg has gap 1 < 2, -30 deg has gap 2
+    assert choose(scene(s1=GREEN_R)) == 11
+    # at [30, 45): green lets 0 deg keep its 2 sectors, yellow needs 3 -> -30 deg (gap 4)
+    assert choose(scene(s2=GREEN_R)) == 0
+    assert choose(scene(s2=YELLOW_R)) == 11
+
+
+def test_tie_goes_to_the_left():
+    # blue dead ahead on both flanks: +-30 deg both keep one sector with equal slack
+    assert choose(scene(s23=BLUE_R, s0=BLUE_R)) == 1
+    assert choose(scene(s23=GREEN_R, s0=GREEN_R)) == 2
+
+
+def test_tie_goes_to_the_roomier_side_first():
+    # yellow at [0, 15): +60 deg keeps exactly 3 sectors, -60 deg keeps 4
+    assert choose(scene(s0=YELLOW_R)) == 10
+
+
+def test_no_free_direction_compromises_in_the_best_free_sector():
+    # everything blue but [75, 120) deg, then narrowed to [90, 120) with yellow flanks
+    r = np.full(24, BLUE_R)
+    r[5:8] = np.inf
+    assert choose(r) == 3  # 90 deg keeps one sector on both sides: rule satisfied
+    r = np.full(24, BLUE_R)
+    r[6:8] = np.inf
+    r[[5, 8]] = YELLOW_R
+    short = T.shortfall(T.colours(r, 5.0, RX))
+    assert (short > 0).all()
+    assert choose(r) in (3, 4)  # the free sector's edges, never into the object
+    assert short[choose(r)] == short.min() < T.N_SECTORS
+
+
+def test_compromise_balances_the_two_sides():
+    # free [75, 135) between a yellow (sector 4) and a blue (sector 9) side
+    r = np.full(24, BLUE_R)
+    r[5:9] = np.inf
+    r[4] = YELLOW_R
+    # 90 deg: yellow gap 1 (short 2); 120 deg: yellow gap 3 ok, blue gap 0 (short 1)
+    assert choose(r) == 4
+
+
+@given(st.lists(st.sampled_from([np.inf, 0.9, 0.6, 0.4, 0.3, 0.1]), min_size=24, max_size=24),
+       st.floats(0.2, 3.0))
+@settings(max_examples=200)
+def test_reactive_choice_is_mirror_symmetric_except_ties(ranges, dg):
+    r = np.array(ranges)
+    k, km = choose(r, dg), choose(mirror_inputs(r), dg)
+    short = T.shortfall(T.colours(r, dg, RX))
+    if km != (-k) % 12:  # only a tie (equal angle and equal keys) may break the symmetry
+        assert short[k] == short[(-k) % 12]
+
+
+@given(st.lists(st.sampled_from([np.inf, 0.9, 0.6, 0.4, 0.1]), min_size=24, max_size=24))
+@settings(max_examples=200)
+def test_a_satisfying_direction_is_chosen_whenever_one_exists(ranges):
+    r = np.array(ranges)
+    short = T.shortfall(T.colours(r, 5.0, RX))
+    k = choose(r)
+    assert (short[k] <= 0) == (short <= 0).any()
+
+
+def test_context_teacher_keeps_its_side_until_the_goal_is_free():
+    t = T.ContextTeacher(RX)
+    wide = np.full(24, np.inf)
+    wide[[22, 23, 0, 1]] = BLUE_R  # an object ahead; tie -> left
+    assert t.choose(wide, 5.0) == 2 and t.side == 1
+    # next step the object reaches further left: reactively -30 deg would win,
+    # the context teacher keeps going left
+    shifted = np.full(24, np.inf)
+    shifted[[23, 0, 1, 2]] = BLUE_R
+    assert T.ReactiveTeacher(RX).choose(shifted, 5.0) == 11
+    assert t.choose(shifted, 5.0) == 2 and t.side == 1
+    assert t.choose(np.full(24, np.inf), 5.0) == 0 and t.side == 0  # released
+    t.reset()
+    assert t.side == 0
+
+
+def test_sweep_orders():
+    assert list(T.sweep_order(1)[:3]) == [0, 1, 2]
+    assert list(T.sweep_order(-1)[:3]) == [0, 11, 10]
+    assert T.side_of(6) == 1 and T.side_of(7) == -1 and T.side_of(0) == 0
+    assert T._ABS_STEPS[6] == 6 and T._ABS_STEPS[11] == T._ABS_STEPS[1] == 1
