@@ -1,0 +1,162 @@
+"""Analytic 2D ray casting against a world's footprints (pure numpy, vectorised).
+
+The independent oracle for the PyBullet sonar and its fast path: rays against
+rotated rectangles (slab test in each box's own frame) and circles (the
+quadratic). Units: metres and radians; directions need not be unit length.
+
+`sector_min_ranges` is exact, not sampled: every footprint is convex and a
+15 deg sector is a convex wedge, so the nearest point of footprint-and-wedge
+is either the footprint's own nearest point (when it lies in the wedge) or on
+one of the wedge's two boundary rays, where the first hit is the nearest
+point. Occlusion cannot matter for a minimum (the segment to the nearest point
+holds only nearer points of the same wedge).
+"""
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import numpy as np
+
+from bulletnav.core.geometry import Shapes2D
+from bulletnav.core.interfaces import N_SECTORS, SECTOR_WIDTH
+
+_TINY = 1e-300  # stands in for a zero direction component (keeps the signs of 1/0)
+
+
+class Hits2D(NamedTuple):
+    distance: np.ndarray  # (N,) [m] along the ray to the first hit; inf on a miss, 0 from inside
+    normal: np.ndarray  # (N, 2) outward unit normal at the hit; 0 on a miss
+    index: np.ndarray  # (N,) int: boxes 0..B-1, then cylinders B..B+C-1; -1 on a miss
+    smooth: np.ndarray  # (N,) bool: the hit surface is smooth (False on a miss)
+
+
+def _unit(dirs: np.ndarray) -> np.ndarray:
+    d = np.asarray(dirs, float).reshape(-1, 2)
+    return d / np.linalg.norm(d, axis=1, keepdims=True)
+
+
+def _box_frames(shapes: Shapes2D, origins: np.ndarray, dirs: np.ndarray):
+    """Origins and directions in every box's frame: (N, B, 2) each."""
+    c, s = np.cos(shapes.box_yaw), np.sin(shapes.box_yaw)
+
+    def rot(v):
+        return np.stack([c * v[..., 0] + s * v[..., 1], -s * v[..., 0] + c * v[..., 1]], axis=-1)
+    return rot(origins[:, None, :] - shapes.box_center[None]), rot(dirs[:, None, :])
+
+
+def _cast_boxes(shapes: Shapes2D, o: np.ndarray, d: np.ndarray):
+    """Slab test: distance (N, B) and the local axis (0 x, 1 y) of the entry face."""
+    lo, ld = _box_frames(shapes, o, d)
+    ld = np.where(ld == 0.0, _TINY, ld)
+    half = shapes.box_half[None]
+    t1, t2 = (-half - lo) / ld, (half - lo) / ld
+    tmin, tmax = np.minimum(t1, t2), np.maximum(t1, t2)
+    axis = np.argmax(tmin, axis=-1)
+    tnear, tfar = tmin.max(axis=-1), tmax.min(axis=-1)
+    hit = (tnear <= tfar) & (tfar >= 0.0)
+    dist = np.where(hit, np.maximum(tnear, 0.0), np.inf)
+    return dist, axis, ld
+
+
+def _box_normals(shapes: Shapes2D, axis: np.ndarray, ld: np.ndarray) -> np.ndarray:
+    """World normals (N, B, 2) of the entry faces: against the ray along that axis."""
+    sign = -np.sign(np.take_along_axis(ld, axis[..., None], axis=-1)[..., 0])
+    local = np.zeros(ld.shape)
+    np.put_along_axis(local, axis[..., None], sign[..., None], axis=-1)
+    c, s = np.cos(shapes.box_yaw), np.sin(shapes.box_yaw)
+    return np.stack([c * local[..., 0] - s * local[..., 1], s * local[..., 0] + c * local[..., 1]], axis=-1)
+
+
+def _cast_cylinders(shapes: Shapes2D, o: np.ndarray, d: np.ndarray) -> np.ndarray:
+    """Distance (N, C) along unit rays to each circle (0 from inside, inf on a miss)."""
+    rel = o[:, None, :] - shapes.cyl_center[None]
+    b = np.einsum("nk,nck->nc", d, rel)
+    cc = np.einsum("nck,nck->nc", rel, rel) - shapes.cyl_radius[None] ** 2
+    disc = b * b - cc
+    with np.errstate(invalid="ignore"):
+        t = -b - np.sqrt(disc)
+    dist = np.where((disc >= 0.0) & (t >= 0.0), t, np.inf)
+    return np.where(cc <= 0.0, 0.0, dist)
+
+
+def cast_2d(shapes: Shapes2D, origins, dirs, max_range: float = np.inf) -> Hits2D:
+    """First hit of each ray (origins (N, 2) [m], dirs (N, 2)) within max_range [m]."""
+    o = np.asarray(origins, float).reshape(-1, 2)
+    d = _unit(dirs)
+    o = np.broadcast_to(o, d.shape)
+    n_rays, nb = len(d), shapes.n_boxes
+    bd, axis, ld = _cast_boxes(shapes, o, d) if nb else (np.zeros((n_rays, 0)),) * 3
+    cd = _cast_cylinders(shapes, o, d) if shapes.n_cylinders else np.zeros((n_rays, 0))
+    alld = np.concatenate([bd, cd], axis=1)
+    if alld.shape[1] == 0:
+        return _misses(n_rays)
+    index = np.argmin(alld, axis=1)
+    dist = alld[np.arange(n_rays), index]
+    hit = np.isfinite(dist) & (dist <= max_range)
+    normal = np.zeros((n_rays, 2))
+    is_box = hit & (index < nb)
+    if is_box.any():
+        rows = np.flatnonzero(is_box)
+        normal[rows] = _box_normals(shapes, axis[rows], ld[rows])[np.arange(len(rows)), index[rows]]
+    is_cyl = hit & (index >= nb)
+    if is_cyl.any():
+        rows = np.flatnonzero(is_cyl)
+        point = o[rows] + dist[rows, None] * d[rows]
+        radial = point - shapes.cyl_center[index[rows] - nb]
+        normal[rows] = radial / np.maximum(np.linalg.norm(radial, axis=1, keepdims=True), _TINY)
+    smooth = np.concatenate([shapes.box_smooth, shapes.cyl_smooth]).astype(bool)[index] & hit
+    return Hits2D(np.where(hit, dist, np.inf), normal, np.where(hit, index, -1), smooth)
+
+
+def _misses(n: int) -> Hits2D:
+    return Hits2D(np.full(n, np.inf), np.zeros((n, 2)), np.full(n, -1), np.zeros(n, bool))
+
+
+def nearest_points(shapes: Shapes2D, origin) -> tuple[np.ndarray, np.ndarray]:
+    """Nearest point (K, 2) of every footprint (boxes, then cylinders) and its distance (K,) [m]."""
+    o = np.asarray(origin, float).reshape(1, 2)
+    lo, _ = _box_frames(shapes, o, np.zeros((1, 2)))
+    clamped = np.clip(lo[0], -shapes.box_half, shapes.box_half)
+    c, s = np.cos(shapes.box_yaw), np.sin(shapes.box_yaw)
+    box_pts = shapes.box_center + np.stack([c * clamped[:, 0] - s * clamped[:, 1],
+                                            s * clamped[:, 0] + c * clamped[:, 1]], axis=-1)
+    rel = o - shapes.cyl_center
+    norm = np.linalg.norm(rel, axis=1)
+    scale = np.minimum(shapes.cyl_radius / np.maximum(norm, _TINY), 1.0)
+    cyl_pts = shapes.cyl_center + rel * scale[:, None]
+    pts = np.concatenate([box_pts.reshape(-1, 2), cyl_pts.reshape(-1, 2)])
+    return pts, np.linalg.norm(pts - o, axis=1)
+
+
+def sector_of(angles, ref_angle: float) -> np.ndarray:
+    """Sector index (0..23) of world angles [rad]: goal frame [k*15, (k+1)*15) deg from ref."""
+    rel = np.mod(np.asarray(angles, float) - ref_angle, 2 * np.pi)
+    return np.minimum((rel // SECTOR_WIDTH).astype(int), N_SECTORS - 1)
+
+
+def sector_min_ranges(shapes: Shapes2D, origin, ref_angle: float, max_range: float = np.inf) -> np.ndarray:
+    """The exact shortest distance (24,) [m] to any footprint within each 15 deg sector.
+
+    Sector k spans goal-frame angles [k*15, (k+1)*15) deg counter-clockwise from
+    ref_angle [rad] (core/interfaces.py); inf where nothing lies within max_range
+    [m]; 0 everywhere when origin is inside a footprint.
+    """
+    o = np.asarray(origin, float)[:2]
+    edges = ref_angle + np.arange(N_SECTORS) * SECTOR_WIDTH
+    edge_d = cast_2d(shapes, o, np.column_stack([np.cos(edges), np.sin(edges)])).distance
+    ranges = np.minimum(edge_d, np.roll(edge_d, -1))  # sector k is bounded by edges k and k+1
+    pts, dist = nearest_points(shapes, o)
+    if len(dist):
+        if dist.min() <= 0.0:
+            return np.zeros(N_SECTORS)
+        k = sector_of(np.arctan2(pts[:, 1] - o[1], pts[:, 0] - o[0]), ref_angle)
+        np.minimum.at(ranges, k, dist)
+    return np.where(ranges <= max_range, ranges, np.inf)
+
+
+def taller_than(shapes: Shapes2D, z: float) -> Shapes2D:
+    """The footprints whose bodies reach above height z [m] (what a level ray at z can meet)."""
+    kb, kc = shapes.box_height > z, shapes.cyl_height > z
+    return Shapes2D(shapes.box_center[kb], shapes.box_half[kb], shapes.box_yaw[kb],
+                    shapes.box_height[kb], shapes.box_smooth[kb], shapes.cyl_center[kc],
+                    shapes.cyl_radius[kc], shapes.cyl_height[kc], shapes.cyl_smooth[kc])
