@@ -1,0 +1,242 @@
+"""Training by BPEPOCH, BPSTOCH and RPROP (paper section 4, Table 1).
+
+Loss: E = 1/2 sum_k (t_k - o_k)^2 per pattern, as in Rumelhart et al. (1986).
+One iteration (= one epoch) is one pass over the whole training set.
+
+- BPEPOCH: one update per epoch from the gradient over all patterns,
+  learning rate 0.5, momentum 0.75 (dw <- 0.75 dw - 0.5 g). g is the *mean*
+  of the per-pattern gradients: the sum over 280 patterns with a rate of 0.5
+  would be 280 stochastic steps taken at once and drives the sigmoids into
+  saturation in the first epochs (measured: avg error stuck near 100 %).
+- BPSTOCH: one update after each pattern, same rate and momentum, patterns
+  presented in dataset order (trajectory order for context nets).
+- RPROP (Riedmiller and Braun 1993): each weight has its own step, grown by
+  1.2 while the gradient keeps its sign and halved when it flips (the flipped
+  gradient then counts as 0), step limits [1e-6, 50], initial step 0.1. This
+  is exactly torch.optim.Rprop's rule (sign-only, no weight backtracking).
+
+Each algorithm has two implementations. impl="torch" is the stock one: the
+torch module, autograd and torch.optim.Rprop / torch.optim.SGD. impl="lean"
+(the default) computes the same updates by hand -- full-batch gradients with
+torch matrix ops under no_grad on one flat parameter vector for BPEPOCH and
+RPROP; for BPSTOCH, whose 280 tiny updates per epoch are dominated by call
+overhead, numpy on single vectors (2x faster than torch per call here). Both
+run in float64; tests/nets/test_train_agree.py checks they give the same
+weights. The lean RPROP does 4000 iterations of 24-6-12 on 280 patterns in
+well under the 2 s budget (bench/bench_train.py) where the stock loop takes ~2 s.
+"""
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+from typing import NamedTuple
+
+import numpy as np
+import torch
+
+from bulletnav.nets.measures import Errors, error_measures
+from bulletnav.nets.model import DTYPE, SigmoidMLP
+from bulletnav.nets.weights import TENSORS, NetWeights
+
+ALGOS = ("rprop", "bpepoch", "bpstoch")
+IMPLS = ("lean", "torch")
+RPROP_STEP0 = 0.1  # initial update value Delta_0 (Riedmiller and Braun 1993)
+RPROP_ETAS = (0.5, 1.2)  # (eta-, eta+)
+RPROP_STEP_LIMITS = (1e-6, 50.0)
+
+
+@dataclass(frozen=True)
+class TrainConfig:
+    algo: str  # "rprop" | "bpepoch" | "bpstoch"
+    epochs: int  # iterations (passes over the training set)
+    lr: float = 0.5  # BP learning rate (paper)
+    momentum: float = 0.75  # BP momentum (paper)
+    impl: str = "lean"  # "lean" | "torch"
+
+    def __post_init__(self) -> None:
+        if self.algo not in ALGOS:
+            raise ValueError(f"algo must be one of {ALGOS}: {self.algo!r}")
+        if self.impl not in IMPLS:
+            raise ValueError(f"impl must be one of {IMPLS}: {self.impl!r}")
+        if self.epochs < 0:
+            raise ValueError(f"epochs must be >= 0: {self.epochs}")
+        if not (self.lr > 0 and 0 <= self.momentum < 1):
+            raise ValueError(f"need lr > 0 and 0 <= momentum < 1: {self.lr}, {self.momentum}")
+
+
+class Checkpoint(NamedTuple):
+    iterations: int
+    errors: Errors
+    seconds: float  # [s] training time so far (error evaluation excluded)
+
+
+class TrainResult(NamedTuple):
+    net: NetWeights
+    checkpoints: list[Checkpoint]
+    errors: Errors  # on the training set after the last epoch
+    seconds: float  # [s] training time
+
+
+def train(net: NetWeights, inputs: np.ndarray, targets: np.ndarray, config: TrainConfig,
+          checkpoints: tuple[int, ...] = ()) -> TrainResult:
+    """Train a copy of `net` on (N, n_in) inputs and (N, n_out) targets."""
+    torch.set_num_threads(1)  # two threads make these tiny nets ~10x slower
+    x = np.ascontiguousarray(inputs, dtype=np.float64)
+    t = np.ascontiguousarray(targets, dtype=np.float64)
+    if x.shape != (len(x), net.spec.n_in) or t.shape != (len(x), net.spec.n_out) or len(x) == 0:
+        raise ValueError(f"inputs {x.shape} / targets {t.shape} do not fit a {net.spec.label()} net")
+    trainer = _TorchTrainer(net, x, t, config) if config.impl == "torch" else _lean_trainer(net, x, t, config)
+    return _run(trainer, net, x, t, config.epochs, checkpoints)
+
+
+def _run(trainer, net: NetWeights, x, t, epochs: int, checkpoints) -> TrainResult:
+    marks, done, elapsed = sorted(set(c for c in checkpoints if 0 <= c <= epochs)), [], 0.0
+    for i in range(epochs + 1):
+        if marks and marks[0] == i:
+            marks.pop(0)
+            done.append(Checkpoint(i, error_measures(trainer.weights(net).forward(x), t), elapsed))
+        if i < epochs:
+            start = time.perf_counter()
+            trainer.epoch()
+            elapsed += time.perf_counter() - start
+    final = trainer.weights(net)
+    return TrainResult(final, done, error_measures(final.forward(x), t), elapsed)
+
+
+# ---- lean full-batch trainers: torch matrix ops, one flat parameter vector ----
+
+class _FlatNet:
+    """w1, b1, w2, b2 as views into one flat tensor, and the same for gradients."""
+
+    def __init__(self, net: NetWeights, x: np.ndarray, t: np.ndarray) -> None:
+        shapes = net.spec.shapes()
+        sizes = [int(np.prod(shapes[n])) for n in TENSORS]
+        self.theta = torch.from_numpy(np.concatenate([getattr(net, n).ravel() for n in TENSORS]).copy())
+        self.grad = torch.zeros_like(self.theta)
+        self.p = self._views(self.theta, shapes, sizes)
+        self.g = self._views(self.grad, shapes, sizes)
+        self.x, self.t = torch.from_numpy(x), torch.from_numpy(t)
+
+    @staticmethod
+    def _views(flat: torch.Tensor, shapes, sizes) -> dict[str, torch.Tensor]:
+        parts = torch.split(flat, sizes)
+        return {n: part.view(shapes[n]) for n, part in zip(TENSORS, parts)}
+
+    def gradient(self) -> torch.Tensor:
+        """self.grad <- dE/dtheta summed over all patterns (backprop by hand)."""
+        p, g, x = self.p, self.g, self.x
+        h = torch.sigmoid(torch.addmm(p["b1"], x, p["w1"].T))
+        o = torch.sigmoid(torch.addmm(p["b2"], h, p["w2"].T))
+        d2 = (o - self.t).mul_(o).mul_(1.0 - o)
+        d1 = torch.mm(d2, p["w2"]).mul_(h).mul_(1.0 - h)
+        torch.mm(d2.T, h, out=g["w2"])
+        torch.sum(d2, 0, out=g["b2"])
+        torch.mm(d1.T, x, out=g["w1"])
+        torch.sum(d1, 0, out=g["b1"])
+        return self.grad
+
+    def weights(self, net: NetWeights) -> NetWeights:
+        return NetWeights(net.spec, *(self.p[n].numpy().copy() for n in TENSORS), meta=net.meta)
+
+
+class _LeanRprop(_FlatNet):
+    def __init__(self, net, x, t, config) -> None:
+        super().__init__(net, x, t)
+        self.prev = torch.zeros_like(self.theta)
+        self.step = torch.full_like(self.theta, RPROP_STEP0)
+        self.eta_minus = torch.tensor(RPROP_ETAS[0], dtype=DTYPE)
+        self.eta_plus = torch.tensor(RPROP_ETAS[1], dtype=DTYPE)
+        self.one = torch.tensor(1.0, dtype=DTYPE)
+
+    def epoch(self) -> None:
+        grad = self.gradient()
+        sign = torch.mul(grad, self.prev).sign_()
+        factor = torch.where(sign > 0, self.eta_plus, torch.where(sign < 0, self.eta_minus, self.one))
+        self.step.mul_(factor).clamp_(*RPROP_STEP_LIMITS)
+        grad.masked_fill_(sign < 0, 0.0)  # a flipped gradient counts as 0 (no double shrink)
+        self.theta.addcmul_(grad.sign(), self.step, value=-1.0)
+        self.prev.copy_(grad)
+
+
+class _LeanBpEpoch(_FlatNet):
+    def __init__(self, net, x, t, config) -> None:
+        super().__init__(net, x, t)
+        self.lr, self.momentum = config.lr, config.momentum
+        self.velocity: torch.Tensor | None = None
+        self.scale = 1.0 / len(x)  # mean gradient, see the module docstring
+
+    def epoch(self) -> None:
+        grad = self.gradient().mul_(self.scale)
+        if self.velocity is None:  # torch.optim.SGD: the first buffer is the gradient itself
+            self.velocity = grad.clone()
+        else:
+            self.velocity.mul_(self.momentum).add_(grad)
+        self.theta.add_(self.velocity, alpha=-self.lr)
+
+
+class _LeanBpStoch:
+    """One update per pattern, in order; numpy on single vectors."""
+
+    def __init__(self, net: NetWeights, x: np.ndarray, t: np.ndarray, config: TrainConfig) -> None:
+        self.w = {n: getattr(net, n).astype(np.float64).copy() for n in TENSORS}
+        self.v: dict[str, np.ndarray] | None = None
+        self.x, self.t, self.lr, self.momentum = x, t, config.lr, config.momentum
+
+    def epoch(self) -> None:
+        w1, b1, w2, b2 = (self.w[n] for n in TENSORS)
+        for xp, tp in zip(self.x, self.t):
+            h = 1.0 / (1.0 + np.exp(-(w1 @ xp + b1)))
+            o = 1.0 / (1.0 + np.exp(-(w2 @ h + b2)))
+            d2 = (o - tp) * o * (1.0 - o)
+            d1 = (d2 @ w2) * h * (1.0 - h)
+            self._update({"w1": np.outer(d1, xp), "b1": d1, "w2": np.outer(d2, h), "b2": d2})
+
+    def _update(self, grads: dict[str, np.ndarray]) -> None:
+        if self.v is None:
+            self.v = {n: g.copy() for n, g in grads.items()}
+        else:
+            for n, g in grads.items():
+                self.v[n] *= self.momentum
+                self.v[n] += g
+        for n in TENSORS:
+            self.w[n] -= self.lr * self.v[n]
+
+    def weights(self, net: NetWeights) -> NetWeights:
+        return NetWeights(net.spec, *(self.w[n].copy() for n in TENSORS), meta=net.meta)
+
+
+def _lean_trainer(net, x, t, config):
+    cls = {"rprop": _LeanRprop, "bpepoch": _LeanBpEpoch, "bpstoch": _LeanBpStoch}[config.algo]
+    return cls(net, x, t, config)
+
+
+# ---- the stock torch path: module, autograd, torch.optim ----
+
+class _TorchTrainer:
+    def __init__(self, net: NetWeights, x: np.ndarray, t: np.ndarray, config: TrainConfig) -> None:
+        self.model = SigmoidMLP.from_weights(net)
+        self.x, self.t, self.algo = torch.from_numpy(x), torch.from_numpy(t), config.algo
+        params = self.model.parameters()
+        if config.algo == "rprop":
+            self.opt = torch.optim.Rprop(params, lr=RPROP_STEP0, etas=RPROP_ETAS,
+                                         step_sizes=RPROP_STEP_LIMITS)
+        else:
+            self.opt = torch.optim.SGD(params, lr=config.lr, momentum=config.momentum)
+
+    def _step(self, x: torch.Tensor, t: torch.Tensor, scale: float) -> None:
+        self.opt.zero_grad()
+        loss = 0.5 * ((self.model(x) - t) ** 2).sum() * scale
+        loss.backward()
+        self.opt.step()
+
+    def epoch(self) -> None:
+        if self.algo == "bpstoch":
+            for i in range(len(self.x)):
+                self._step(self.x[i:i + 1], self.t[i:i + 1], 1.0)
+        else:
+            self._step(self.x, self.t, 1.0 / len(self.x) if self.algo == "bpepoch" else 1.0)
+
+    def weights(self, net: NetWeights) -> NetWeights:
+        return self.model.to_weights(net.meta)
+
+
