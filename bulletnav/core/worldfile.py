@@ -205,8 +205,8 @@ def _check_tasks(rep, arena, walls, boxes, cylinders, tasks, where_arena) -> Non
                                              distance_to_cylinders(shapes, p)[0]])
                 nearest = labels[int(np.argmin(per_object))]
                 how = "inside it" if d <= 0 else f"{d:.3f} m from its edge"
-                rep.add(where, f"inside or within {ROBOT_CLEARANCE:g} m (the robot's clearance) "
-                               f"of {nearest}: {_pt(xy)} is {how}")
+                rep.add(where, f"inside or within {ROBOT_CLEARANCE:g} m of {nearest} "
+                               f"(the robot's clearance): {_pt(xy)} is {how}")
 
 
 def _wall_labels(arena) -> list[str]:
