@@ -1,0 +1,57 @@
+"""`bulletnav world random` and `bulletnav world show`.
+
+random: a world by the paper's section 4 rules (core/worldgen.py), written
+atomically; the same --seed gives the same bytes. --json prints
+{"file", "seed", "boxes", "cylinders", "tasks"}.
+show: the world top-down as a PNG (plots/world.py).
+"""
+from __future__ import annotations
+
+import dataclasses
+import sys
+
+from bulletnav.cli.common import atomic_write_bytes, atomic_write_text, emit_json, writable_path
+from bulletnav.errors import UserError
+
+
+def random_text(seed: int, objects: int | None = None) -> str:
+    """The TOML text `world random` writes for this seed and object count."""
+    from bulletnav.core.worldfile import dump_world, text_problems
+    from bulletnav.core.worldgen import RandomWorldConfig, generate_world
+    try:
+        config = RandomWorldConfig()
+        if objects is not None:
+            config = dataclasses.replace(config, n_objects=objects)
+        world = generate_world(seed, config)
+    except ValueError as err:
+        raise UserError(f"--objects {objects}: {err}" if objects is not None
+                        else f"--seed {seed}: {err}") from None
+    text = dump_world(world)
+    problems = text_problems(text, world.name)
+    if problems:  # a generator bug, not the user's fault: say so loudly
+        raise RuntimeError(f"generated world fails its own check: {problems[0]}")
+    return text
+
+
+def random_command(args) -> int:
+    out = writable_path(args.out, "--out")
+    text = random_text(args.seed, args.objects)
+    atomic_write_text(out, text)
+    from bulletnav.core.worldfile import parse_world
+    world = parse_world(text, str(out))
+    sys.stderr.write(f"wrote {out}: {len(world.boxes)} boxes, {len(world.cylinders)} cylinders, "
+                     f"{len(world.tasks)} tasks\n")
+    if getattr(args, "json", False):
+        emit_json({"file": str(out), "seed": args.seed, "boxes": len(world.boxes),
+                   "cylinders": len(world.cylinders), "tasks": len(world.tasks)})
+    return 0
+
+
+def show_command(args) -> int:
+    from bulletnav.core.worldfile import load_world
+    world = load_world(args.file)
+    out = writable_path(args.out, "--out")
+    from bulletnav.plots.world import render_world
+    atomic_write_bytes(out, render_world(world))
+    sys.stderr.write(f"wrote {out}\n")
+    return 0

@@ -1,0 +1,101 @@
+"""A world drawn top-down: arena, walls, objects by surface, tasks as arrows.
+
+render_world(world) -> PNG bytes; draw_world(world, path) writes them
+atomically (temporary file, then rename).
+"""
+from __future__ import annotations
+
+import io
+import math
+import os
+from pathlib import Path
+
+import matplotlib.pyplot as plt
+from matplotlib.lines import Line2D
+from matplotlib.patches import Circle, Patch, Polygon, Rectangle
+
+from bulletnav.core.world import World
+
+SURFACE_COLOUR = {"corrugated": "#c9a26b", "smooth": "#8fb3d9"}  # cardboard brown, steel blue
+SURFACE_EDGE = {"corrugated": "#6b4f2a", "smooth": "#2f5f8f"}
+HEADING_TICK = 0.4  # [m] length of the start-heading tick
+
+
+def _objects(ax, world: World) -> None:
+    for b in world.boxes:
+        ax.add_patch(Polygon(b.corners(), closed=True, facecolor=SURFACE_COLOUR[b.surface],
+                             edgecolor=SURFACE_EDGE[b.surface], hatch="|||" if b.surface == "corrugated"
+                             else None, linewidth=1.0, zorder=2))
+    for c in world.cylinders:
+        ax.add_patch(Circle(c.center, c.radius, facecolor=SURFACE_COLOUR[c.surface],
+                            edgecolor=SURFACE_EDGE[c.surface], hatch="|||" if c.surface == "corrugated"
+                            else None, linewidth=1.0, zorder=2))
+    for w in world.wall_boxes():
+        ax.add_patch(Polygon(w.corners(), closed=True, facecolor="#555555", edgecolor="#333333", zorder=2))
+
+
+def _tasks(ax, world: World) -> None:
+    colours = plt.get_cmap("tab10").colors
+    for i, t in enumerate(world.tasks):
+        col = colours[i % len(colours)]
+        (sx, sy, h), (gx, gy) = t.start, t.goal
+        ax.annotate("", xy=(gx, gy), xytext=(sx, sy), zorder=4,
+                    arrowprops=dict(arrowstyle="-|>", color=col, lw=1.4, alpha=0.75,
+                                    shrinkA=0, shrinkB=4, mutation_scale=14))
+        ax.plot([sx, sx + HEADING_TICK * math.cos(h)], [sy, sy + HEADING_TICK * math.sin(h)],
+                color="black", lw=2.2, solid_capstyle="round", zorder=5)
+        ax.plot(sx, sy, "o", ms=7, mfc=col, mec="black", zorder=6)
+        ax.plot(gx, gy, "*", ms=12, mfc=col, mec="black", zorder=6)
+        # index beside the start, on the side away from the heading tick
+        ox, oy = -0.22 * math.cos(h), -0.22 * math.sin(h)
+        ax.text(sx + ox, sy + oy, str(i), fontsize=9, fontweight="bold", ha="center", va="center",
+                zorder=7, bbox=dict(boxstyle="round,pad=0.15", fc="white", ec=col, lw=1.0))
+
+
+def _legend(ax, world: World) -> None:
+    handles = [Patch(facecolor=SURFACE_COLOUR[s], edgecolor=SURFACE_EDGE[s],
+                     hatch="|||" if s == "corrugated" else None, label=s) for s in ("corrugated", "smooth")]
+    if world.walls:
+        handles.append(Patch(facecolor="#555555", label="wall (smooth)"))
+    handles += [Line2D([], [], marker="o", ls="", mfc="white", mec="black", label="start (tick: heading)"),
+                Line2D([], [], marker="*", ms=11, ls="", mfc="white", mec="black", label="goal")]
+    ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=9, frameon=False)
+
+
+def render_world(world: World, dpi: int = 110) -> bytes:
+    """The world as PNG bytes."""
+    ax_x, ax_y = world.arena
+    fig, ax = plt.subplots(figsize=(2.0 + 1.0 * ax_x, 0.6 + 1.0 * ax_y), dpi=dpi)
+    try:
+        ax.add_patch(Rectangle((0, 0), ax_x, ax_y, fill=False, ls="--", lw=1.2, ec="black", zorder=1))
+        _objects(ax, world)
+        _tasks(ax, world)
+        _legend(ax, world)
+        pad = 0.3
+        ax.set_xlim(-pad, ax_x + pad)
+        ax.set_ylim(-pad, ax_y + pad)
+        ax.set_aspect("equal")
+        ax.set_xlabel("x [m]")
+        ax.set_ylabel("y [m]")
+        ax.grid(True, lw=0.4, alpha=0.4)
+        ax.set_title(f"{world.name}: {len(world.boxes)} boxes, {len(world.cylinders)} cylinders, "
+                     f"{len(world.tasks)} tasks", fontsize=11)
+        fig.tight_layout()
+        buf = io.BytesIO()
+        fig.savefig(buf, format="png")
+        return buf.getvalue()
+    finally:
+        plt.close(fig)
+
+
+def draw_world(world: World, path: str | Path) -> Path:
+    """Write the PNG of a world to path atomically; returns the path."""
+    p = Path(path)
+    tmp = p.with_name(f".{p.name}.tmp{os.getpid()}")
+    try:
+        tmp.write_bytes(render_world(world))
+        os.replace(tmp, p)
+    finally:
+        if tmp.exists():
+            tmp.unlink()
+    return p
