@@ -30,6 +30,11 @@ def base_doc() -> dict:
     })
 
 
+def quote(text: str) -> str:
+    """A TOML basic string (JSON's escapes are TOML's, except DEL)."""
+    return json.dumps(text, ensure_ascii=False).replace("\x7f", "\\u007f")
+
+
 def value(v) -> str:
     """One TOML value (inline form)."""
     if isinstance(v, bool):
@@ -43,11 +48,11 @@ def value(v) -> str:
             return "inf" if v > 0 else "-inf"
         return repr(v)
     if isinstance(v, str):
-        return json.dumps(v)
+        return quote(v)
     if isinstance(v, list):
         return "[" + ", ".join(value(x) for x in v) + "]"
     if isinstance(v, dict):
-        return "{" + ", ".join(f"{json.dumps(k)} = {value(x)}" for k, x in v.items()) + "}"
+        return "{" + ", ".join(f"{quote(k)} = {value(x)}" for k, x in v.items()) + "}"
     raise TypeError(type(v))
 
 
@@ -57,16 +62,16 @@ def _is_array_of_tables(v) -> bool:
 
 def to_toml(doc: dict) -> str:
     """Scalars first, then [table]s, then [[array of tables]]."""
-    lines = [f"{json.dumps(k)} = {value(v)}" for k, v in doc.items()
+    lines = [f"{quote(k)} = {value(v)}" for k, v in doc.items()
              if not isinstance(v, dict) and not _is_array_of_tables(v)]
     for k, v in doc.items():
         if isinstance(v, dict):
-            lines += ["", f"[{json.dumps(k)}]"] + [f"{json.dumps(a)} = {value(b)}" for a, b in v.items()]
+            lines += ["", f"[{quote(k)}]"] + [f"{quote(a)} = {value(b)}" for a, b in v.items()]
     for k, v in doc.items():
         if _is_array_of_tables(v):
             for table in v:
-                lines += ["", f"[[{json.dumps(k)}]]"]
-                lines += [f"{json.dumps(a)} = {value(b)}" for a, b in table.items()]
+                lines += ["", f"[[{quote(k)}]]"]
+                lines += [f"{quote(a)} = {value(b)}" for a, b in table.items()]
     return "\n".join(lines) + "\n"
 
 
