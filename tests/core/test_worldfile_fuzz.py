@@ -12,11 +12,13 @@ import math
 import tempfile
 from pathlib import Path
 
+import numpy as np
 import pytest
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
-from bulletnav.core.worldfile import load_world, world_problems
+from bulletnav.core.world import Box, Cylinder, Task, World
+from bulletnav.core.worldfile import dump_world, load_world, parse_world, text_problems, world_problems
 from bulletnav.errors import UserError
 from worlddocs import base_doc, drop, put, to_toml
 
@@ -131,3 +133,42 @@ def test_base_document_itself_is_valid(tmp_path):
     path = tmp_path / "base.toml"
     path.write_text(to_toml(base_doc()))
     assert world_problems(path) == []
+
+
+# ---- valid worlds: dump_world and parse_world agree -------------------------------
+
+def _world(draw_arena, boxes, cylinders, tasks, walls, description):
+    ax, ay = draw_arena
+    return World(name="rt-1", arena=(ax, ay), walls=walls, description=description,
+                 boxes=tuple(Box((1 + fx * (ax - 2), 1 + fy * (ay - 2)), size, yaw) for fx, fy, size, yaw in boxes),
+                 cylinders=tuple(Cylinder((0.5 + fx * (ax - 1), 0.5 + fy * (ay - 1)), r, h, s)
+                                 for fx, fy, r, h, s in cylinders),
+                 tasks=tuple(Task((fx * ax, fy * ay, th), (gx * ax, gy * ay)) for fx, fy, th, gx, gy in tasks))
+
+
+unit = st.floats(0.0, 1.0)
+WORLDS = st.builds(
+    _world,
+    st.tuples(st.floats(2.0, 20.0), st.floats(2.0, 20.0)),
+    st.lists(st.tuples(unit, unit, st.tuples(*[st.floats(0.01, 1.0)] * 3), st.floats(-7.0, 7.0)), max_size=3),
+    st.lists(st.tuples(unit, unit, st.floats(0.01, 0.5), st.floats(0.01, 2.0),
+                       st.sampled_from(["corrugated", "smooth"])), max_size=3),
+    st.lists(st.tuples(unit, unit, st.floats(-4.0, 4.0), unit, unit), min_size=1, max_size=3),
+    st.booleans(),
+    st.text(max_size=20),
+)
+
+
+@settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.filter_too_much])
+@given(world=WORLDS)
+def test_dump_parses_back_to_the_same_world(world):
+    text = dump_world(world)
+    problems = text_problems(text, "rt.toml")
+    assume(not any("robot's clearance" in p for p in problems))  # random tasks may sit near objects
+    assert problems == []
+    again = parse_world(text, "rt.toml")
+    assert dump_world(again) == text and parse_world(dump_world(again), "x") == again
+    assert again.description == world.description and again.walls == world.walls
+    flat = lambda w: np.array([v for b in w.boxes for v in (*b.center, *b.size, b.yaw)]  # noqa: E731
+                              + [v for t in w.tasks for v in (*t.start, *t.goal)])
+    assert np.allclose(flat(again), flat(world), rtol=0, atol=1e-6)
