@@ -1,0 +1,91 @@
+"""The sonar in PyBullet: the model's rays -> rayTestBatch -> hits -> 24 ranges.
+
+One rayTestBatch call per scan (split into batches of at most 16383 rays, the
+most PyBullet takes at once). The hit body tells the surface (scene.surface_of;
+the ground and unknown bodies count as smooth); the hit normal comes from
+PyBullet. Bodies in `ignore_bodies` (the robot itself) are looked through: rays
+that hit one are cast again from just beyond the hit point.
+"""
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import numpy as np
+
+from bulletnav.core.sonar_analytic import AnalyticSonar  # noqa: F401  (the fast path, same scan())
+from bulletnav.core.sonar_echo import reduce_hits
+from bulletnav.core.sonar_model import MODES, RayHits, SonarConfig, SonarScan, layout_rays
+
+MAX_BATCH = 16383  # rays per rayTestBatch call
+_STEP_THROUGH = 1e-4  # [m] past an ignored body's surface before casting again
+_MAX_PASSES = 4  # ignored bodies a ray may pass through
+
+
+class RayResults(NamedTuple):
+    """rayTestBatch's answer, one column per field of its raw (id, link, fraction, position, normal) tuples."""
+    object_id: np.ndarray  # (N,) int, -1 on a miss
+    link_index: np.ndarray  # (N,) int
+    hit_fraction: np.ndarray  # (N,) along from -> to, 1.0 on a miss
+    hit_position: np.ndarray  # (N, 3) [m] world
+    hit_normal: np.ndarray  # (N, 3) world, unit
+
+
+def ray_test_batch(client, origins: np.ndarray, ends: np.ndarray) -> RayResults:
+    """rayTestBatch over any number of rays, MAX_BATCH at a time, single-threaded."""
+    raw: list = []
+    for i in range(0, len(origins), MAX_BATCH):
+        raw.extend(client.rayTestBatch(origins[i:i + MAX_BATCH].tolist(), ends[i:i + MAX_BATCH].tolist(),
+                                       numThreads=1))
+    if not raw:
+        return RayResults(np.zeros(0, int), np.zeros(0, int), np.zeros(0), np.zeros((0, 3)), np.zeros((0, 3)))
+    ids, links, frac, pos, normal = zip(*raw)
+    return RayResults(np.array(ids, int), np.array(links, int), np.array(frac, float),
+                      np.array(pos, float).reshape(-1, 3), np.array(normal, float).reshape(-1, 3))
+
+
+class BulletSonar:
+    """A rotating sonar in one PyBullet client and scene.
+
+    scan(position_xyz, ref_angle) -> SonarScan: position (3,) [m] of the
+    transducer (or (24, 3), one per sector, for a scan read one ping at a time
+    while the robot moves, see SonarConfig.sector_times), ref_angle [rad] the
+    world direction of the goal; ranges (24,) [m], inf = no echo.
+    """
+
+    def __init__(self, client, scene, config: SonarConfig, rng: np.random.Generator,
+                 mode: str = "realistic", ignore_bodies=()) -> None:
+        if mode not in MODES:
+            raise ValueError(f"sonar mode must be one of {MODES}: {mode!r}")
+        self.client, self.scene, self.config, self.rng, self.mode = client, scene, config, rng, mode
+        self.ignore = frozenset(int(b) for b in ignore_bodies)
+
+    def scan(self, position_xyz, ref_angle: float, with_rays: bool = True) -> SonarScan:
+        """24 ranges [m]; rays None unless with_rays (same signature as AnalyticSonar)."""
+        layout = layout_rays(self.config, position_xyz, ref_angle, self.mode)
+        hits = self.cast(layout.origins, layout.dirs)
+        scan = reduce_hits(self.config, layout, hits, self.rng)
+        return scan if with_rays else SonarScan(scan.ranges, None)
+
+    def cast(self, origins: np.ndarray, dirs: np.ndarray) -> RayHits:
+        """First hit of each unit ray (N, 3) within max_range, ignored bodies looked through."""
+        n, max_range = len(dirs), self.config.max_range
+        start = np.zeros(n)  # [m] along each ray where the current pass starts
+        body = np.full(n, -1)
+        dist, normal = np.full(n, np.inf), np.zeros((n, 3))
+        todo = np.arange(n)
+        for _ in range(_MAX_PASSES):
+            o = origins[todo] + start[todo, None] * dirs[todo]
+            res = ray_test_batch(self.client, o, origins[todo] + max_range * dirs[todo])
+            ids, frac = res.object_id, res.hit_fraction
+            along = start[todo] + frac * (max_range - start[todo])
+            again = np.isin(ids, list(self.ignore)) if self.ignore else np.zeros(len(todo), bool)
+            keep = (ids >= 0) & ~again
+            body[todo[keep]], dist[todo[keep]] = ids[keep], along[keep]
+            normal[todo[keep]] = res.hit_normal[keep]
+            start[todo[again]] = along[again] + _STEP_THROUGH
+            todo = todo[again]
+            if not len(todo):
+                break
+        smooth = np.array([self.scene.surface_of.get(int(b), "smooth") == "smooth" for b in body])
+        hit = body >= 0
+        return RayHits(hit, dist, normal, smooth & hit)
