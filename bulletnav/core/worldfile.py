@@ -171,19 +171,24 @@ def _task(rep: rules.Report, where: str, t: dict) -> Task | None:
 # ---- where things are ---------------------------------------------------------
 
 def _check_placement(rep, arena, walls, boxes, cylinders, tasks) -> None:
-    ax, ay = arena
-    where_arena = f"the arena [0, {ax:g}] x [0, {ay:g}]"
+    """Objects inside the arena; starts and goals inside and clear of objects."""
+    where_arena = f"the arena [0, {arena[0]:g}] x [0, {arena[1]:g}]"
+    placed_boxes, placed_cylinders = [], []
     for i, box in boxes:
         bad = [c for c in box.corners() if not _inside(c, arena)]
         if bad:
             rep.add(f"box[{i}].center", f"footprint reaches outside {where_arena} "
                                         f"(corner at {_pt(bad[0])})")
+        else:
+            placed_boxes.append((i, box))
     for i, cyl in cylinders:
         x, y, r = cyl.center[0], cyl.center[1], cyl.radius
         if not (_inside((x - r, y - r), arena) and _inside((x + r, y + r), arena)):
             rep.add(f"cylinder[{i}].center", f"footprint (centre {_pt(cyl.center)}, radius "
                                              f"{r:g}) reaches outside {where_arena}")
-    _check_tasks(rep, arena, walls, boxes, cylinders, tasks, where_arena)
+        else:
+            placed_cylinders.append((i, cyl))
+    _check_tasks(rep, arena, walls, placed_boxes, placed_cylinders, tasks, where_arena)
 
 
 def _check_tasks(rep, arena, walls, boxes, cylinders, tasks, where_arena) -> None:
@@ -194,19 +199,24 @@ def _check_tasks(rep, arena, walls, boxes, cylinders, tasks, where_arena) -> Non
               + [f"cylinder[{i}]" for i, _ in cylinders])
     for i, task in tasks:
         for key, xy in (("start", task.start[:2]), ("goal", task.goal)):
-            where = f"task[{i}].{key}"
             if not _inside(xy, arena):
-                rep.add(where, f"{_pt(xy)} lies outside {where_arena}")
-                continue
-            p = np.array([xy], float)
-            d = float(clearance(shapes, p)[0])
-            if d < ROBOT_CLEARANCE - EPS:
-                per_object = np.concatenate([distance_to_boxes(shapes, p)[0],
-                                             distance_to_cylinders(shapes, p)[0]])
-                nearest = labels[int(np.argmin(per_object))]
-                how = "inside it" if d <= 0 else f"{d:.3f} m from its edge"
-                rep.add(where, f"inside or within {ROBOT_CLEARANCE:g} m of {nearest} "
-                               f"(the robot's clearance): {_pt(xy)} is {how}")
+                rep.add(f"task[{i}].{key}", f"{_pt(xy)} lies outside {where_arena}")
+            else:
+                _check_clear(rep, f"task[{i}].{key}", xy, shapes, labels)
+
+
+def _check_clear(rep, where, xy, shapes, labels) -> None:
+    """A start or goal keeps ROBOT_CLEARANCE from every object (and wall)."""
+    p = np.array([xy], float)
+    with np.errstate(over="ignore", invalid="ignore"):  # arenas of 1e300 m are legal
+        d = float(clearance(shapes, p)[0])
+        per_object = np.concatenate([distance_to_boxes(shapes, p)[0],
+                                     distance_to_cylinders(shapes, p)[0]])
+    if d < ROBOT_CLEARANCE - EPS:
+        nearest = labels[int(np.argmin(per_object))]
+        how = "inside it" if d <= 0 else f"{d:.3f} m from its edge"
+        rep.add(where, f"inside or within {ROBOT_CLEARANCE:g} m of {nearest} "
+                       f"(the robot's clearance): {_pt(xy)} is {how}")
 
 
 def _wall_labels(arena) -> list[str]:

@@ -46,7 +46,7 @@ not_a_number = st.one_of(st.booleans(), st.text(max_size=6), st.lists(st.floats(
                          st.dictionaries(st.sampled_from(["a", "x"]), st.integers(0, 9), max_size=2))
 not_a_string = st.one_of(st.booleans(), st.integers(), st.floats(allow_nan=False),
                          st.lists(st.integers(0, 9), max_size=2))
-far = st.one_of(st.floats(-1e6, -0.5), st.floats(8.6, 1e6))
+far = st.one_of(st.floats(-1e6, -0.5), st.floats(8.6, 1e6), st.sampled_from([1e300, -1.7e308, 1.7e308]))
 
 
 def _unknown_key():
@@ -114,6 +114,7 @@ CONTENT = st.one_of(
 )
 
 
+@pytest.mark.filterwarnings("error")  # a numpy overflow warning would be a second stderr line
 @settings(max_examples=400, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(content=CONTENT)
 def test_broken_documents_are_rejected_cleanly(content):
@@ -159,6 +160,7 @@ WORLDS = st.builds(
 )
 
 
+@pytest.mark.filterwarnings("error")
 @settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.filter_too_much])
 @given(world=WORLDS)
 def test_dump_parses_back_to_the_same_world(world):
