@@ -1,0 +1,42 @@
+"""Streams that write a recording file atomically (save to a temporary file, then rename)."""
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import rerun as rr
+
+APPLICATION_ID = "bulletnav"
+
+
+def check_rrd_path(path: str | Path) -> Path:
+    """A .rrd path in an existing folder (ValueError otherwise; the CLI turns it into a UserError)."""
+    path = Path(path)
+    if path.suffix != ".rrd":
+        raise ValueError(f"{path}: a recording file must end in .rrd")
+    if not path.parent.is_dir():
+        raise ValueError(f"{path}: folder {path.parent} does not exist")
+    return path
+
+
+def open_stream(path: Path, rec_id: str, blueprint) -> tuple[rr.RecordingStream, Path]:
+    """A fresh stream of its own (never the global one) saving to a temporary file beside `path`."""
+    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+    rec = rr.RecordingStream(APPLICATION_ID, recording_id=rec_id)
+    rec.save(tmp, default_blueprint=blueprint)
+    return rec, tmp
+
+
+def write_atomically(path: Path, rec_id: str, blueprint, send) -> Path:
+    """Open a stream, call send(rec), and rename the file into place only if it all worked."""
+    rec, tmp = open_stream(path, rec_id, blueprint)
+    try:
+        send(rec)
+        rec.flush()
+        rec.disconnect()
+        os.replace(tmp, path)
+    except BaseException:
+        rec.disconnect()
+        tmp.unlink(missing_ok=True)
+        raise
+    return path
