@@ -1,0 +1,200 @@
+"""`bulletnav run`, `bulletnav eval` and `bulletnav lab`.
+
+Exit codes (SPEC section 2): `run` exits 0 when the episode succeeds and 1
+when it ran but ended in a collision or a failure (a finding it reports).
+`eval` and `lab` report rates, so a collision among the runs is part of the
+figures, not a fault: they exit 0 when every run ran and 1 when some run
+raised or lost its worker (an error row in the results). Bad input exits 2.
+
+WORLD is a world file, or the name of a shipped world (`lab-a` ->
+worlds/lab-a.toml).
+"""
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+from pathlib import Path
+
+from bulletnav.cli.common import (EXIT_FAILURE, EXIT_OK, add_json, add_seed, emit_json, nonneg_int,
+                                  positive_float, positive_int, writable_path)
+from bulletnav.errors import UserError
+
+NAV_CHOICES = {
+    "navigator": ("context", "reactive", "teacher"),
+    "robot": ("point", "tricycle"),
+    "dynamics": ("kinematic", "bullet"),
+    "sonar": ("ideal", "realistic"),
+    "pose": ("truth", "odometry"),
+}
+
+
+def add_nav_options(parser: argparse.ArgumentParser) -> None:
+    """NAV-OPTIONS of SPEC section 2, plus the step budget and control period."""
+    defaults = {"navigator": "context", "robot": "tricycle", "dynamics": "bullet",
+                "sonar": "realistic", "pose": None}
+    for name, choices in NAV_CHOICES.items():
+        parser.add_argument(f"--{name}", choices=choices, default=defaults[name],
+                            help=f"default {defaults[name] or 'odometry for the tricycle, truth for the point robot'}")
+    parser.add_argument("--model", metavar="FILE", default="",
+                        help="weights file (default: the shipped ones for navigator and robot)")
+    parser.add_argument("--max-steps", type=nonneg_int, default=0, metavar="N",
+                        help="step budget (default 4 x the direct route + 50 steps)")
+    parser.add_argument("--dt", type=positive_float, default=0.2, metavar="S",
+                        help="tricycle control period [s] (default 0.2)")
+    parser.add_argument("--speed", type=positive_float, default=0.3, metavar="M/S",
+                        help="tricycle speed [m/s] (default 0.3)")
+    parser.add_argument("--step", type=positive_float, default=None, metavar="M",
+                        help="point robot step [m] (default 0.06 reactive, 0.2 context/teacher)")
+    add_seed(parser)
+
+
+def register(sub) -> None:
+    run = sub.add_parser("run", help="one episode")
+    run.add_argument("world", metavar="WORLD")
+    run.add_argument("--task", type=nonneg_int, default=0, metavar="I", help="task index (default 0)")
+    add_nav_options(run)
+    run.add_argument("--record", metavar="FILE.rrd", default=None, help="write a rerun recording")
+    add_json(run)
+    run.set_defaults(func=_run)
+
+    ev = sub.add_parser("eval", help="every task of every world")
+    ev.add_argument("worlds", nargs="+", metavar="WORLD")
+    add_nav_options(ev)
+    _add_campaign_options(ev)
+    ev.add_argument("--results", metavar="FILE", default=None,
+                    help="results file (JSON lines); an interrupted eval resumes from it")
+    add_json(ev)
+    ev.set_defaults(func=_eval)
+
+    lab = sub.add_parser("lab", help="the paper's laboratory experiment (section 6), headless")
+    lab.add_argument("--out", metavar="DIR", default="out/lab",
+                     help="folder for per-run results and the summary (default out/lab)")
+    lab.add_argument("--model", metavar="FILE", default="", help="tricycle weights (default shipped)")
+    add_seed(lab)
+    _add_campaign_options(lab)
+    add_json(lab)
+    lab.set_defaults(func=_lab)
+
+
+def _add_campaign_options(parser) -> None:
+    parser.add_argument("--workers", type=positive_int, default=None, metavar="N",
+                        help="worker processes (default: all cores)")
+    parser.add_argument("--record-dir", metavar="DIR", default=None,
+                        help="write one rerun recording per episode into DIR")
+    parser.add_argument("--no-progress", action="store_true", help="no progress bar on stderr")
+
+
+# ---- shared helpers (heavy layers imported inside) ---------------------------------
+
+def resolve_world_path(text: str) -> Path:
+    """A world file, or the name of a shipped world."""
+    p = Path(text)
+    if p.is_file():
+        return p
+    from bulletnav.resources import worlds_dir
+    shipped = worlds_dir() / f"{text}.toml"
+    if shipped.is_file():
+        return shipped
+    raise UserError(f"{text}: no such world file (nor a shipped world of that name)")
+
+
+def load_worlds(texts) -> list:
+    from bulletnav.core.worldfile import load_world
+    worlds = [load_world(resolve_world_path(t)) for t in texts]
+    names = [w.name for w in worlds]
+    dup = sorted({n for n in names if names.count(n) > 1})
+    if dup:
+        raise UserError(f"WORLD: two worlds are named {dup[0]!r}; names must be distinct")
+    return worlds
+
+
+def options_from(args):
+    """NAV-OPTIONS -> EpisodeOptions; a bad combination is a one-line UserError."""
+    from bulletnav.experiments.options import EpisodeOptions
+    if args.model and not Path(args.model).is_file():
+        raise UserError(f"--model {args.model}: no such file")
+    try:
+        return EpisodeOptions(
+            navigator=args.navigator, robot=args.robot, dynamics=args.dynamics, sonar=args.sonar,
+            pose=args.pose or "", model=args.model, seed=args.seed, max_steps=args.max_steps,
+            dt=args.dt, speed=args.speed, step=args.step or 0.0).resolved()
+    except ValueError as err:
+        raise UserError(str(err)) from None
+
+
+def output_dir(text: str, option: str) -> Path:
+    """Create an output folder; UserError when it cannot be."""
+    p = Path(text)
+    try:
+        p.mkdir(parents=True, exist_ok=True)
+    except OSError as err:
+        raise UserError(f"{option} {text}: cannot create the folder ({err.strerror})") from None
+    if not os.access(p, os.W_OK):
+        raise UserError(f"{option} {text}: folder is not writable")
+    return p
+
+
+def _say(text: str, use_json: bool) -> None:
+    """Human text: stdout normally, stderr under --json (stdout is the JSON's)."""
+    print(text, file=sys.stderr if use_json else sys.stdout, flush=True)
+
+
+# ---- handlers -------------------------------------------------------------------------
+
+def _run(args) -> int:
+    from bulletnav.experiments.episode import run_episode
+    world = load_worlds([args.world])[0]
+    opts = options_from(args)
+    if args.task >= len(world.tasks):
+        raise UserError(f"--task {args.task}: {world.name} has tasks 0..{len(world.tasks) - 1}")
+    recorder = None
+    if args.record:
+        from bulletnav.record import EpisodeRecorder
+        path = writable_path(args.record, "--record")
+        recorder = EpisodeRecorder(path, world, opts.robot, args.task, opts.seed)
+    run = run_episode(world, args.task, opts, recorder=recorder).run
+    if args.json:
+        emit_json(run)
+    else:
+        _say(f"{run['world']} task {run['task']}: {run['outcome']} after {run['steps']} steps, "
+             f"path {run['path_length']:.2f} m (x{run['path_ratio']:.2f}), "
+             f"{run['undulations_per_1000']:.0f} undulations/1000, drift {run['final_drift']:.2f} m",
+             False)
+    return EXIT_OK if run["outcome"] == "success" else EXIT_FAILURE
+
+
+def _campaign(args, worlds, opts, results, desc):
+    from bulletnav.experiments.campaign import aggregate, jobs_for, run_campaign
+    record_dir = output_dir(args.record_dir, "--record-dir") if args.record_dir else None
+    jobs = jobs_for(worlds, opts, record_dir)
+    runs = run_campaign(jobs, workers=args.workers, results=results,
+                        progress=not args.no_progress, desc=desc)
+    return aggregate(runs)
+
+
+def _eval(args) -> int:
+    from bulletnav.experiments.paper import markdown_rows
+    worlds = load_worlds(args.worlds)
+    opts = options_from(args)
+    results = writable_path(args.results, "--results") if args.results else None
+    doc = _campaign(args, worlds, opts, results, "eval")
+    doc["options"] = opts.as_dict()
+    _say(markdown_rows([{**doc, "label": f"{opts.navigator} / {opts.robot}"}]), args.json)
+    if args.json:
+        emit_json(doc)
+    return EXIT_FAILURE if doc["errors"] else EXIT_OK
+
+
+def _lab(args) -> int:
+    from bulletnav.experiments.lab import run_lab
+    out = output_dir(args.out, "--out")
+    if args.model and not Path(args.model).is_file():
+        raise UserError(f"--model {args.model}: no such file")
+    record_dir = output_dir(args.record_dir, "--record-dir") if args.record_dir else None
+    doc, text = run_lab(out, model=args.model, seed=args.seed, workers=args.workers,
+                        record_dir=record_dir, progress=not args.no_progress)
+    _say(text, args.json)
+    if args.json:
+        emit_json(doc)
+    return EXIT_FAILURE if doc["errors"] else EXIT_OK

@@ -1,0 +1,55 @@
+"""The laboratory experiment of section 6, headless: `bulletnav lab`.
+
+The shipped tricycle net (36-18-7) drives the URDF tricycle in PyBullet
+through every task of the 7 worlds/lab-*.toml (38 runs), hearing a realistic
+sonar off corrugated objects, with wheel slip, navigating by odometry. The
+out folder receives:
+  results.jsonl      one row per run (an interrupted lab resumes from it)
+  runs/<world>-task<i>.json   each run's JSON (SPEC section 2)
+  lab.json           the summary (the same document as `lab --json`)
+  recordings/...     only with --record-dir (one .rrd per run)
+"""
+from __future__ import annotations
+
+import json
+from dataclasses import replace
+from pathlib import Path
+
+from bulletnav.experiments.campaign import aggregate, jobs_for, run_campaign
+from bulletnav.experiments.paper import EXPERIMENT, PAPER, markdown_rows, shipped_worlds
+
+LAB_ROW = "experiment"
+
+
+def lab_options(model: str = "", seed: int = 0):
+    return replace(EXPERIMENT, model=model, seed=seed).resolved()
+
+
+def _write_atomic(path: Path, text: str) -> None:
+    tmp = path.with_name(f".{path.name}.tmp")
+    tmp.write_text(text, encoding="utf-8")
+    tmp.replace(path)
+
+
+def _dump(doc) -> str:
+    from bulletnav.experiments.campaign import _finite
+    return json.dumps(_finite(doc), sort_keys=True, indent=2) + "\n"
+
+
+def run_lab(out: Path, model: str = "", seed: int = 0, workers: int | None = None,
+            record_dir: Path | None = None, progress: bool = True) -> tuple[dict, str]:
+    """Run the 38 lab runs; (summary JSON, markdown beside the paper's row)."""
+    worlds = shipped_worlds("lab")
+    opts = lab_options(model, seed)
+    jobs = jobs_for(worlds, opts, record_dir)
+    runs = run_campaign(jobs, workers, results=out / "results.jsonl", progress=progress, desc="lab")
+    (out / "runs").mkdir(exist_ok=True)
+    for run in runs:
+        _write_atomic(out / "runs" / f"{run['world']}-task{run['task']:02d}.json", _dump(run))
+    paper = [p for p in PAPER["5"] if p["label"] == LAB_ROW]
+    doc = {**aggregate(runs), "label": "experiment (bulletnav lab)", "paper_label": LAB_ROW,
+           "paper": paper[0], "options": opts.as_dict(), "worlds": [w.name for w in worlds]}
+    _write_atomic(out / "lab.json", _dump(doc))
+    text = ("Laboratory experiment (paper section 6, Table 5 experiment row)\n\n"
+            + markdown_rows([doc], paper) + f"\n\nper-run results: {out}/runs/, summary: {out}/lab.json")
+    return doc, text

@@ -1,0 +1,100 @@
+"""`bulletnav run|eval|lab`: exit codes, one-line errors, JSON purity."""
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from bulletnav.cli import main as _main
+
+BULLETNAV = str(Path(sys.executable).with_name("bulletnav"))
+
+
+def main(argv):
+    """Exit code of `bulletnav argv` in-process (argparse errors exit via SystemExit)."""
+    try:
+        return _main(argv)
+    except SystemExit as stop:
+        return stop.code
+
+WORLD = """name = "duo"
+arena = [4.0, 3.0]
+[[box]]
+center = [2.0, 1.5]
+size = [0.4, 0.8, 0.6]
+[[task]]
+start = [0.5, 1.5, 0.0]
+goal = [3.5, 1.6]
+[[task]]
+start = [0.5, 0.6, 0.0]
+goal = [3.5, 2.4]
+"""
+POINT_TEACHER = ["--navigator", "teacher", "--robot", "point", "--sonar", "ideal"]
+
+
+@pytest.fixture()
+def world(tmp_path):
+    path = tmp_path / "duo.toml"
+    path.write_text(WORLD)
+    return str(path)
+
+
+def _one_error_line(err: str) -> str:
+    lines = [l for l in err.splitlines() if l.strip()]
+    assert len(lines) == 1 and "Traceback" not in err, err
+    return lines[0]
+
+
+def test_run_json_is_the_only_stdout_and_success_exits_0(world):
+    proc = subprocess.run([BULLETNAV, "run", world, *POINT_TEACHER,
+                           "--json"], capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 0, proc.stderr
+    run = json.loads(proc.stdout)  # exactly one JSON document
+    assert run["outcome"] == "success" and run["world"] == "duo" and run["task"] == 0
+    assert {"steps", "path_length", "undulations_per_1000", "final_drift", "seed"} <= set(run)
+
+
+def test_run_that_collides_or_fails_exits_1(world, capfd):
+    # a 3-step budget cannot reach a goal 3 m away: a failure outcome, reported
+    assert main(["run", world, *POINT_TEACHER, "--max-steps", "3", "--json"]) == 1
+    assert json.loads(capfd.readouterr().out)["outcome"] == "failure"
+
+
+@pytest.mark.parametrize("argv, needle", [
+    (["--navigator", "reactive", "--robot", "tricycle"], "--navigator reactive"),
+    (["--sonar", "perfect"], "--sonar"),
+    (["--task", "7"], "--task 7"),
+    (["--task", "-1"], "--task"),
+    (["--dt", "nan"], "--dt"),
+    (["--model", "/no/such/weights.safetensors"], "--model"),
+])
+def test_bad_options_exit_2_with_one_line(world, capfd, argv, needle):
+    assert main(["run", world, *argv]) == 2
+    assert needle in _one_error_line(capfd.readouterr().err)
+
+
+def test_missing_world_exits_2(capfd):
+    assert main(["eval", "no-such-world", "--json"]) == 2
+    assert "no-such-world" in _one_error_line(capfd.readouterr().err)
+    assert capfd.readouterr().out == ""
+
+
+def test_eval_json_and_results_file(world, tmp_path, capfd):
+    results = tmp_path / "r.jsonl"
+    argv = ["eval", world, *POINT_TEACHER, "--workers", "2", "--no-progress", "--json",
+            "--results", str(results)]
+    assert main(argv) == 0
+    doc = json.loads(capfd.readouterr().out)
+    assert doc["runs"] == 2 and len(doc["episodes"]) == 2
+    assert {"success_rate", "collision_rate", "failure_rate", "undulations_per_1000"} <= set(doc)
+    assert len(results.read_text().splitlines()) == 2
+    assert main(argv) == 0  # resumed: nothing left to run, same document
+    assert json.loads(capfd.readouterr().out) == doc
+
+
+def test_lab_unwritable_out_exits_2(tmp_path, capfd):
+    blocker = tmp_path / "file"
+    blocker.write_text("")
+    assert main(["lab", "--out", str(blocker / "sub"), "--json"]) == 2
+    assert "--out" in _one_error_line(capfd.readouterr().err)
