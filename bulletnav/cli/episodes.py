@@ -165,11 +165,14 @@ def _run(args) -> int:
 
 
 def _campaign(args, worlds, opts, results, desc):
-    from bulletnav.experiments.campaign import aggregate, jobs_for, run_campaign
+    from bulletnav.experiments.campaign import aggregate, jobs_for, run_campaign, write_overview
     record_dir = output_dir(args.record_dir, "--record-dir") if args.record_dir else None
     jobs = jobs_for(worlds, opts, record_dir)
     runs = run_campaign(jobs, workers=args.workers, results=results,
                         progress=not args.no_progress, desc=desc)
+    if record_dir:
+        runs = write_overview(record_dir / "campaign.rrd", worlds, runs)
+        _say(f"recordings: {record_dir}/ (campaign overview: {record_dir}/campaign.rrd)", True)
     return aggregate(runs)
 
 

@@ -80,8 +80,11 @@ def run_job(job: Job) -> dict:
     """Run one job; an exception becomes an error row (the campaign goes on)."""
     from bulletnav.experiments.episode import run_episode
     try:
-        recorder = _recorder(job) if job.record else None
-        return run_episode(job.world, job.task, job.options, recorder=recorder).run
+        if not job.record:
+            return run_episode(job.world, job.task, job.options).run
+        result = run_episode(job.world, job.task, job.options, recorder=_recorder(job))
+        # the campaign overview recording draws every path (see write_overview)
+        return {**result.run, "trajectory": [[s.true_pose.x, s.true_pose.y] for s in result.steps]}
     except Exception as err:  # a run that raises is recorded, not fatal
         return error_row(job, f"{type(err).__name__}: {err}")
 
@@ -254,3 +257,15 @@ def _rewrite(path: str | Path, rows: list[dict]) -> None:
 def aggregate(runs: Sequence[dict]) -> dict:
     """The eval/lab JSON of SPEC section 2: rates, intervals, undulations, episodes."""
     return {**metrics.summary(runs), "episodes": list(runs)}
+
+
+def write_overview(path: str | Path, worlds: Sequence[World], runs: list[dict]) -> list[dict]:
+    """One .rrd with every run's path over its world; returns the runs without paths."""
+    from bulletnav.record_campaign import CampaignEpisode, record_campaign
+    groups = []
+    for world in worlds:
+        eps = [CampaignEpisode(r["task"], r["outcome"], r.get("trajectory") or [])
+               for r in runs if r["world"] == world.name]
+        groups.append((world, eps))
+    record_campaign(path, groups)
+    return [{k: v for k, v in r.items() if k != "trajectory"} for r in runs]

@@ -15,7 +15,7 @@ import json
 from dataclasses import replace
 from pathlib import Path
 
-from bulletnav.experiments.campaign import aggregate, jobs_for, run_campaign
+from bulletnav.experiments.campaign import aggregate, jobs_for, run_campaign, write_overview
 from bulletnav.experiments.paper import EXPERIMENT, PAPER, markdown_rows, shipped_worlds
 
 LAB_ROW = "experiment"
@@ -43,6 +43,8 @@ def run_lab(out: Path, model: str = "", seed: int = 0, workers: int | None = Non
     opts = lab_options(model, seed)
     jobs = jobs_for(worlds, opts, record_dir)
     runs = run_campaign(jobs, workers, results=out / "results.jsonl", progress=progress, desc="lab")
+    if record_dir:
+        runs = write_overview(record_dir / "campaign.rrd", worlds, runs)
     (out / "runs").mkdir(exist_ok=True)
     for run in runs:
         _write_atomic(out / "runs" / f"{run['world']}-task{run['task']:02d}.json", _dump(run))
