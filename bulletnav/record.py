@@ -98,7 +98,7 @@ class EpisodeRecorder:
         send_sonar(rec, steps, self.world.tasks[self.task_index].goal, self._sonar_xy(steps.true),
                    self._sonar_xy(steps.odom), self._sonar_z(steps))
         send_net(rec, steps)
-        send_series(rec, steps)
+        send_series(rec, steps, self.robot_kind == "tricycle")
         send_events(rec, steps, outcome)
 
     def _sonar_xy(self, poses: np.ndarray) -> np.ndarray:

@@ -173,16 +173,20 @@ _STATE_SERIES = {"steer": ("steering angle [deg]", 180 / math.pi),
                  "drift": ("drift reported by the robot [m]", 1.0)}
 
 
-def send_series(rec: rr.RecordingStream, s: Steps) -> None:
-    """Drift, heading error, steering, wheel speeds, clearance as time series."""
+def send_series(rec: rr.RecordingStream, s: Steps, tricycle: bool) -> None:
+    """Drift, heading error, steering (measured and commanded), wheel speeds, clearance."""
     drift = np.hypot(*(s.true[:, :2] - s.odom[:, :2]).T)
     heading = np.degrees((s.true[:, 2] - s.odom[:, 2] + np.pi) % (2 * np.pi) - np.pi)
     series = {"drift/position": ("position drift [m]", drift),
               "drift/heading": ("heading drift [deg]", heading),
               "clearance": ("clearance [m]", s.clearance)}
+    if tricycle:  # TricycleCommand(steer, speed); a PointCommand's direction is no steering angle
+        series["steer/command"] = ("commanded steering [deg]", np.degrees(s.command[:, 0]))
     for key, values in s.state().items():
+        if not tricycle and key in ("steer", "wheel_left", "wheel_right"):
+            continue  # the point robot reports them as zeros: it has neither
         label, scale = _STATE_SERIES.get(key, (key, 1.0))
-        group = {"drift": "drift/robot", "steer": "steer", "wheel_left": "wheels/left",
+        group = {"drift": "drift/robot", "steer": "steer/actual", "wheel_left": "wheels/left",
                  "wheel_right": "wheels/right"}.get(key, f"state/{key}")
         series[group] = (label, values * scale)
     for name, (label, values) in series.items():

@@ -89,7 +89,7 @@ def test_entities_present(tricycle_file):
                  "world/task/start", "world/task/goal", "world/robot/sonar/arcs", "world/robot/sonar/rays",
                  "world/robot/sonar/lost", "world/odometry/ghost", "world/odometry/true_path",
                  "world/odometry/odom_path", "world/odometry/sonar_arcs", "net/inputs", "net/context",
-                 "net/outputs", "series/drift/position", "series/steer", "series/wheels/left",
+                 "net/outputs", "series/drift/position", "series/steer/actual", "series/steer/command", "series/wheels/left",
                  "series/wheels/right", "series/clearance", "events"):
         assert path in ents, path
     urdf_visuals = [p for p in ents if p.startswith("world/robot/pal_kar_tricycle/visual_geometries/")]
