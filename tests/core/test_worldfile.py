@@ -138,3 +138,13 @@ def test_dump_rounds_and_escapes():
     again = parse_world(text, "r.toml")
     assert again.description == world.description and again.walls
     assert dump_world(again) == text
+
+
+def test_shipped_worlds_round_trip():
+    from bulletnav.resources import worlds_dir
+    files = sorted(worlds_dir().glob("*.toml"))
+    if not files:
+        pytest.skip("no worlds/*.toml shipped yet")
+    for path in files:
+        world = load_world(path)
+        assert parse_world(dump_world(world), str(path)) == world, path
