@@ -1,0 +1,155 @@
+"""The neural navigators: reactive 24-H-12, context 36-18-12, tricycle 36-18-7.
+
+Each step: the 24 sector ranges (already ordered from the goal direction) go
+through equations 1-2 (core/representation.transform_ranges); context nets
+append their 12 context units (equation 4, core/representation.next_context);
+the net's most active output decides (decode_direction / decode_steer).
+
+Context units follow exactly the recipe the training data were made with
+(core/representation's docstring): c_0 = 0; from the second step on
+c_i = alpha * rotate(c_(i-1), delta_i) + G(psi_i), where delta_i is how far
+the goal's world bearing turned since the previous step and psi_i is, for
+the point robot, the previous step's chosen direction seen from the new goal
+frame, and for the tricycle, the heading the robot believes it has now (the
+heading at the end of the previous motion step) relative to the goal.
+
+The weights run in numpy (bulletnav/nets/weights.py): no torch import, a
+forward pass of a few microseconds. R_x comes from the weights' metadata
+(the dataset it was trained on), so a net is always fed as it was trained.
+"""
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+
+from bulletnav.core import representation as rep
+from bulletnav.core.geometry import wrap_angle
+from bulletnav.core.interfaces import Observation, PointCommand, TricycleCommand
+from bulletnav.core.world import Task
+from bulletnav.nets.weights import NetWeights, load_navigator_weights
+
+DEFAULT_MAX_RANGE = {"reactive": 1.0, "context": 1.0, "tricycle": 1.5}  # [m] R_x, paper sections 4, 6
+
+
+class _NetNavigator:
+    robot_kind = "point"
+    net_kind = "reactive"
+
+    def __init__(self, net: NetWeights | None = None, model: str | Path | None = None,
+                 variant: str | None = None, max_range: float | None = None) -> None:
+        if net is None:
+            net = load_navigator_weights(variant or self.net_kind, model)
+        if net.spec.kind != self.net_kind:
+            raise ValueError(f"{type(self).__name__} needs a {self.net_kind} net, got {net.spec.kind}")
+        self.net = net
+        self.max_range = float(max_range or net.meta.get("max_range") or DEFAULT_MAX_RANGE[self.net_kind])
+        self.name = f"{self.net_kind}-{net.spec.label()}"
+        self.last_inputs = self.last_context = self.last_outputs = None
+        self._context = rep.zero_context()
+        self._gamma: float | None = None  # world bearing of the goal at the previous step [rad]
+
+    def reset(self, task: Task) -> None:
+        self.last_inputs = self.last_context = self.last_outputs = None
+        self._context = rep.zero_context()
+        self._gamma = None
+
+    def _ranges(self, obs: Observation) -> np.ndarray:
+        return rep.transform_ranges(obs.ranges, obs.goal_distance, self.max_range)
+
+    def _forward(self, inputs: np.ndarray) -> np.ndarray:
+        self.last_inputs = inputs
+        self.last_outputs = self.net.forward(inputs)
+        return self.last_outputs
+
+    @staticmethod
+    def _goal_bearing_world(obs: Observation) -> float:
+        return float(wrap_angle(obs.pose.theta + obs.goal_bearing))
+
+
+class ReactiveNetNavigator(_NetNavigator):
+    """24-H-12 point-robot net, steps of 0.06 m (paper section 4)."""
+
+    def __init__(self, net=None, model=None, variant=None, max_range=None, step: float = 0.06) -> None:
+        super().__init__(net, model, variant, max_range)
+        if not (math.isfinite(step) and step > 0):
+            raise ValueError(f"step must be finite and > 0: {step}")
+        self.step = step
+
+    def decide(self, obs: Observation) -> PointCommand:
+        out = self._forward(self._ranges(obs))
+        return PointCommand(self._goal_bearing_world(obs) + rep.decode_direction(out), self.step)
+
+
+class ContextNetNavigator(_NetNavigator):
+    """36-18-12 point-robot net with 12 context units, steps of 0.2 m, alpha 0.3 (section 5)."""
+    net_kind = "context"
+
+    def __init__(self, net=None, model=None, variant=None, max_range=None, step: float = 0.2,
+                 alpha: float = rep.ALPHA) -> None:
+        super().__init__(net, model, variant, max_range)
+        if not (math.isfinite(step) and step > 0 and 0 <= alpha < 1):
+            raise ValueError(f"need step > 0 and 0 <= alpha < 1: {step}, {alpha}")
+        self.step, self.alpha = step, alpha
+
+    def _update_context(self, obs: Observation, gamma: float) -> np.ndarray:
+        if self._gamma is not None and self.last_outputs is not None:
+            delta = float(wrap_angle(gamma - self._gamma))
+            psi = self._context_angle(obs, delta, gamma)
+            self._context = rep.next_context(self._context, delta, psi, self.alpha)
+        self._gamma = gamma
+        self.last_context = self._context
+        return self._context
+
+    def _context_angle(self, obs: Observation, delta: float, gamma: float) -> float:
+        return rep.point_context_angle(self.last_outputs, delta)
+
+    def _context_step(self, obs: Observation) -> np.ndarray:
+        context = self._update_context(obs, self._goal_bearing_world(obs))
+        return self._forward(np.concatenate([self._ranges(obs), context]))
+
+    def decide(self, obs: Observation) -> PointCommand:
+        out = self._context_step(obs)
+        return PointCommand(self._goal_bearing_world(obs) + rep.decode_direction(out), self.step)
+
+
+class TricycleNetNavigator(ContextNetNavigator):
+    """36-18-7 tricycle net: steering angle out, heading context in (section 6).
+
+    speed 0.3 m/s so that a 0.2 s control step is the paper's 0.06 m."""
+    robot_kind = "tricycle"
+    net_kind = "tricycle"
+
+    def __init__(self, net=None, model=None, variant=None, max_range=None, speed: float = 0.3,
+                 alpha: float = rep.ALPHA) -> None:
+        super().__init__(net, model, variant, max_range, step=1.0, alpha=alpha)
+        if not (math.isfinite(speed) and speed > 0):
+            raise ValueError(f"speed must be finite and > 0: {speed}")
+        self.speed = speed
+
+    def _context_angle(self, obs: Observation, delta: float, gamma: float) -> float:
+        return rep.tricycle_context_angle(obs.pose.theta, gamma)
+
+    def decide(self, obs: Observation) -> TricycleCommand:
+        return TricycleCommand(rep.decode_steer(self._context_step(obs)), self.speed)
+
+
+NAVIGATORS = {"reactive": ReactiveNetNavigator, "context": ContextNetNavigator,
+              "tricycle": TricycleNetNavigator}
+
+
+def neural_navigator(navigator: str, robot: str, model: str | Path | None = None, **kwargs):
+    """The net navigator for SPEC's --navigator/--robot/--model choice.
+
+    ("reactive", "point") -> 24-6-12; ("context", "point") -> 36-18-12;
+    ("context", "tricycle") -> 36-18-7. Shipped variants (e.g.
+    "reactive-bpepoch", "reactive-h2") are chosen with variant=...;
+    a bad --model file raises UserError."""
+    if navigator == "reactive" and robot == "point":
+        return ReactiveNetNavigator(model=model, **kwargs)
+    if navigator == "context" and robot == "point":
+        return ContextNetNavigator(model=model, **kwargs)
+    if navigator == "context" and robot == "tricycle":
+        return TricycleNetNavigator(model=model, **kwargs)
+    raise ValueError(f"no neural navigator {navigator!r} for the {robot} robot")
