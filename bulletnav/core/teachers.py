@@ -37,8 +37,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from bulletnav.core.interfaces import N_DIRECTIONS, N_SECTORS
-from bulletnav.core.representation import reactive_range
+from bulletnav.core.interfaces import DIRECTION_STEP, N_DIRECTIONS, N_SECTORS
+from bulletnav.core.representation import direction_index, reactive_range
 
 BLUE, GREEN, YELLOW = 1, 2, 3  # the gap in sectors each colour demands
 
@@ -54,11 +54,13 @@ GAPS = _gap_table()  # (12, 24) sectors between direction k and sector s
 _ABS_STEPS = np.minimum(np.arange(N_DIRECTIONS), N_DIRECTIONS - np.arange(N_DIRECTIONS))
 
 
-def colours(ranges: np.ndarray, goal_distance: float, max_range: float) -> np.ndarray:
-    """(24,) int: 0 free, 1 blue, 2 green, 3 yellow (section 3)."""
+def colours(ranges: np.ndarray, goal_distance: float, max_range: float,
+            lookahead: float = 0.0) -> np.ndarray:
+    """(24,) int: 0 free, 1 blue, 2 green, 3 yellow (section 3). With a
+    lookahead [m], sectors up to R_r + lookahead count (blue beyond R_r)."""
     r = np.asarray(ranges, float)
     need = np.where(r < max_range / 4, YELLOW, np.where(r < max_range / 2, GREEN, BLUE))
-    return np.where(r <= reactive_range(goal_distance, max_range), need, 0)
+    return np.where(r <= reactive_range(goal_distance, max_range) + lookahead, need, 0)
 
 
 def shortfall(need: np.ndarray) -> np.ndarray:
@@ -98,14 +100,24 @@ def reactive_choice(need: np.ndarray) -> int:
     return int(cand[np.lexsort(keys)[0]])  # lexsort: last key is the primary one
 
 
-def sweep_order(side: int) -> np.ndarray:
-    """Directions from the goal towards one side: 0, 1, 2, ... 11 (left) or 0, 11, 10, ... (right)."""
-    return (side * np.arange(N_DIRECTIONS)) % N_DIRECTIONS
+def sweep_order(side: int, start: int = 0) -> np.ndarray:
+    """Directions from `start` steps past the goal towards one side, all the way round:
+    start=0: 0, 1, 2, ... 11 (left) or 0, 11, 10, ... (right)."""
+    return (side * (start + np.arange(N_DIRECTIONS))) % N_DIRECTIONS
 
 
-def swept_choice(need: np.ndarray, side: int) -> int:
-    """First satisfying direction sweeping from the goal towards side; else least shortfall."""
-    order = sweep_order(side)
+def sweep_start(side: int, previous: int | None) -> int:
+    """Where a side-keeping sweep begins: 90 deg short of the previous motion
+    (towards the kept object), but never before the goal direction."""
+    if previous is None:
+        return 0
+    steps = (side * previous) % N_DIRECTIONS  # the previous motion, counted towards side
+    return max(0, steps - N_DIRECTIONS // 4)
+
+
+def swept_choice(need: np.ndarray, side: int, start: int = 0) -> int:
+    """First satisfying direction sweeping from start towards side; else least shortfall."""
+    order = sweep_order(side, start)
     short = shortfall(need)[order]
     ok = np.flatnonzero(short <= 0)
     return int(order[ok[0]] if len(ok) else order[int(np.argmin(short))])
@@ -133,23 +145,37 @@ class ReactiveTeacher:
 class ContextTeacher:
     """Section 5: the colour rule plus a side decision kept until the goal is free."""
 
-    def __init__(self, max_range: float) -> None:
-        if not max_range > 0:
-            raise ValueError(f"max_range must be > 0: {max_range}")
+    def __init__(self, max_range: float, lookahead: float = 0.0) -> None:
+        if not (max_range > 0 and lookahead >= 0):
+            raise ValueError(f"need max_range > 0 and lookahead >= 0: {max_range}, {lookahead}")
         self.max_range = float(max_range)  # [m] R_x
-        self.side = 0  # +1 keep going left, -1 right, 0 no decision in force
+        self.lookahead = float(lookahead)  # [m] extra reach while a side decision is in force
+        self.reset()
 
     def reset(self) -> None:
-        self.side = 0
+        self.side = 0  # +1 keep going left, -1 right, 0 no decision in force
+        self.hit_distance = np.inf  # [m] goal distance when the side was decided
+        self.previous: int | None = None  # last direction, in the current goal frame
 
-    def choose(self, ranges: np.ndarray, goal_distance: float) -> int:
-        """Output direction index (goal frame); updates the side decision."""
-        need = colours(ranges, goal_distance, self.max_range)
-        if shortfall(need)[0] <= 0:
-            self.side = 0  # the way to the goal is free again
-            return 0
+    def choose(self, ranges: np.ndarray, goal_distance: float, turned: float = 0.0) -> int:
+        """Output direction index (goal frame); updates the side decision.
+        turned [rad]: how far the goal direction turned (ccw) since the last call."""
+        k = self._choose(ranges, goal_distance, turned)
+        self.previous = k
+        return k
+
+    def _choose(self, ranges: np.ndarray, goal_distance: float, turned: float) -> int:
         if self.side == 0:
+            need = colours(ranges, goal_distance, self.max_range)
+            if shortfall(need)[0] <= 0:
+                return 0
             k = reactive_choice(need)
-            self.side = side_of(k) or 1
+            self.side, self.hit_distance = side_of(k) or 1, float(goal_distance)
             return k
-        return swept_choice(need, self.side)
+        need = colours(ranges, goal_distance, self.max_range, self.lookahead)
+        if shortfall(need)[0] <= 0 and goal_distance < self.hit_distance:
+            self.side, self.hit_distance = 0, np.inf  # the way to the goal is free again
+            return 0
+        prev = None if self.previous is None else direction_index(
+            self.previous * DIRECTION_STEP - turned)
+        return swept_choice(need, self.side, sweep_start(self.side, prev))

@@ -1,0 +1,115 @@
+"""The rule-based teachers as navigators (`--navigator teacher`).
+
+PointTeacherNavigator: the context teacher (core/teachers.py) drives the
+point robot with the paper's step (0.2 m for context trajectories, 0.06 m
+for reactive ones); a step towards the goal never overshoots it.
+TricycleTeacherNavigator: the tricycle teacher (core/teacher_tricycle.py)
+outputs one of the 7 steering angles at a fixed speed.
+
+Both keep the context units of equation 4 (core/representation.py) from
+their own decisions, so `last_inputs` (24 transformed ranges + 12 context
+units), `last_context` and `last_outputs` (the target code of the decision)
+are exactly what a dataset row or a context net would see.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from bulletnav.core import representation as rep
+from bulletnav.core.geometry import wrap_angle
+from bulletnav.core.interfaces import DIRECTION_STEP, Observation, PointCommand, STEER_ANGLES, TricycleCommand
+from bulletnav.core.teacher_tricycle import TricycleTeacher, TricycleTeacherConfig
+from bulletnav.core.teachers import ContextTeacher
+from bulletnav.core.world import Task
+
+
+def world_goal_bearing(obs: Observation) -> float:
+    """World direction [rad] from the believed position to the goal."""
+    return math.atan2(obs.goal[1] - obs.pose.y, obs.goal[0] - obs.pose.x)
+
+
+class PointTeacherNavigator:
+    name = "teacher"
+    robot_kind = "point"
+
+    def __init__(self, max_range: float = 1.0, step: float = 0.2, alpha: float = rep.ALPHA) -> None:
+        if not (max_range > 0 and step > 0 and 0 <= alpha < 1):
+            raise ValueError(f"need max_range > 0, step > 0, 0 <= alpha < 1: {max_range}, {step}, {alpha}")
+        self.max_range, self.step, self.alpha = float(max_range), float(step), float(alpha)
+        self.teacher = ContextTeacher(max_range, lookahead=step)
+        self.reset(None)
+
+    def reset(self, task: Task | None) -> None:
+        self.teacher.reset()
+        self.context = rep.zero_context()
+        self._prev: tuple[float, np.ndarray] | None = None  # (goal bearing, outputs) of the last step
+        self.last_inputs = self.last_context = self.last_outputs = None
+
+    def decide(self, obs: Observation) -> PointCommand:
+        gamma = world_goal_bearing(obs)
+        delta = 0.0
+        if self._prev is not None:
+            delta = float(wrap_angle(gamma - self._prev[0]))
+            psi = rep.point_context_angle(self._prev[1], delta)
+            self.context = rep.next_context(self.context, delta, psi, self.alpha)
+        k = self.teacher.choose(obs.ranges, obs.goal_distance, delta)
+        outputs = rep.encode_direction(k * DIRECTION_STEP)
+        self._prev = (gamma, outputs)
+        self.last_context = self.context.copy()
+        self.last_inputs = np.concatenate([rep.transform_ranges(obs.ranges, obs.goal_distance,
+                                                                self.max_range), self.context])
+        self.last_outputs = outputs
+        step = min(self.step, obs.goal_distance) if k == 0 else self.step
+        return PointCommand(float(wrap_angle(gamma + k * DIRECTION_STEP)), step)
+
+
+class TricycleTeacherNavigator:
+    name = "teacher"
+    robot_kind = "tricycle"
+
+    def __init__(self, config: TricycleTeacherConfig | None = None, speed: float = 0.3,
+                 alpha: float = rep.ALPHA) -> None:
+        if not (speed > 0 and 0 <= alpha < 1):
+            raise ValueError(f"need speed > 0 and 0 <= alpha < 1: {speed}, {alpha}")
+        self.teacher = TricycleTeacher(config)
+        self.speed, self.alpha = float(speed), float(alpha)
+        self.reset(None)
+
+    @property
+    def max_range(self) -> float:
+        return self.teacher.config.max_range
+
+    def reset(self, task: Task | None) -> None:
+        self.teacher.reset()
+        self.context = rep.zero_context()
+        self._prev_gamma: float | None = None
+        self.last_inputs = self.last_context = self.last_outputs = None
+
+    def decide(self, obs: Observation) -> TricycleCommand:
+        gamma = world_goal_bearing(obs)
+        if self._prev_gamma is not None:
+            # F: the heading reached by the last step, relative to the goal direction now
+            delta = float(wrap_angle(gamma - self._prev_gamma))
+            psi = rep.tricycle_context_angle(obs.pose.theta, gamma)
+            self.context = rep.next_context(self.context, delta, psi, self.alpha)
+        self._prev_gamma = gamma
+        j = self.teacher.choose(obs.ranges, obs.goal_distance, obs.goal_bearing)
+        self.last_context = self.context.copy()
+        self.last_inputs = np.concatenate([rep.transform_ranges(obs.ranges, obs.goal_distance,
+                                                                self.max_range), self.context])
+        self.last_outputs = rep.encode_steer(STEER_ANGLES[j])
+        return TricycleCommand(float(STEER_ANGLES[j]), self.speed)
+
+
+def TeacherNavigator(robot_kind: str, *, step: float = 0.0, speed: float = 0.3,  # noqa: N802
+                     config: TricycleTeacherConfig | None = None):
+    """The teacher navigator for a robot kind ("point" | "tricycle").
+    step [m]: the point robot's step (0 = 0.2 m, the context step); ignored
+    for the tricycle, which drives at speed [m/s]."""
+    if robot_kind == "point":
+        return PointTeacherNavigator(step=step or 0.2)
+    if robot_kind == "tricycle":
+        return TricycleTeacherNavigator(config, speed=speed)
+    raise ValueError(f"robot kind must be 'point' or 'tricycle', got {robot_kind!r}")
