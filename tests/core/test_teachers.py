@@ -113,7 +113,9 @@ def test_context_teacher_keeps_its_side_until_the_goal_is_free():
     shifted[[23, 0, 1, 2]] = BLUE_R
     assert T.ReactiveTeacher(RX).choose(shifted, 5.0) == 11
     assert t.choose(shifted, 5.0) == 2 and t.side == 1
-    assert t.choose(np.full(24, np.inf), 5.0) == 0 and t.side == 0  # released
+    # the goal direction free but no nearer than where the side was decided: kept (Bug2)
+    assert t.choose(np.full(24, np.inf), 5.0) == 0 and t.side == 1
+    assert t.choose(np.full(24, np.inf), 4.0) == 0 and t.side == 0  # released
     t.reset()
     assert t.side == 0
 
