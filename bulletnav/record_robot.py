@@ -71,7 +71,7 @@ class UrdfRobot:
                              parent_frame=[WORLD_FRAME] * n, child_frame=[self.root_frame] * n))
         if "steer" in state:
             rec.send_columns(f"{TRANSFORMS_ENTITY}/{self.steer_joint.name}", indexes=index, strict=True,
-                             columns=self.steer_joint.compute_transform_columns(state["steer"], clamp=True))
+                             columns=self.steer_joint.compute_transform_columns(state["steer"], clamp=False))
         dt = np.diff(times, prepend=times[0])
         for side, joint in self.wheel_joints.items():
             key = f"wheel_{side}"

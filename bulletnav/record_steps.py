@@ -10,10 +10,10 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-import pyarrow as pa
 import rerun as rr
 
 from bulletnav.core.interfaces import N_SECTORS, SECTOR_WIDTH, StepRecord
+from bulletnav.record_arrow import strips_column, tensor_rows
 
 ARC_POINTS = 6  # points drawn along each 15 deg arc
 ARC_COLOR = (255, 200, 0, 255)
@@ -92,8 +92,7 @@ def send_sonar(rec: rr.RecordingStream, s: Steps, goal: tuple[float, float],
             ("world/robot/sonar/arcs", sonar_true, true_start, ARC_COLOR),
             ("world/odometry/sonar_arcs", sonar_odom, believed_start, BELIEVED_ARC_COLOR)):
         strips, lengths = _arcs(centres, start, rng, z)
-        rec.send_columns(entity, indexes=s.index(), strict=True,
-                         columns=rr.LineStrips3D.columns(strips=strips).partition(lengths))
+        rec.send_columns(entity, indexes=s.index(), strict=True, columns=[strips_column(strips, lengths)])
         rec.log(entity, rr.LineStrips3D.from_fields(colors=[color], radii=[0.012]), static=True)
     _send_rays(rec, s)
 
@@ -109,8 +108,8 @@ def _send_rays(rec: rr.RecordingStream, s: Steps) -> None:
     echo = np.concatenate([np.asarray(r.echo, bool) for r in present])
     colors = np.where(echo, _rgba(ECHO_RAY_COLOR), _rgba(LOST_RAY_COLOR)).astype(np.uint32)
     rec.send_columns("world/robot/sonar/rays", indexes=s.index(), strict=True,
-                     columns=rr.LineStrips3D.columns(strips=np.stack([origins, ends], axis=1),
-                                                     colors=colors).partition(lengths))
+                     columns=[strips_column(np.stack([origins, ends], axis=1), lengths),
+                              *rr.LineStrips3D.columns(colors=colors).partition(lengths)])
     step_of_ray = np.repeat(np.arange(len(lengths)), lengths)
     lost_per_step = np.bincount(step_of_ray[~echo], minlength=len(lengths))
     rec.send_columns("world/robot/sonar/lost", indexes=s.index(), strict=True,
@@ -121,36 +120,6 @@ def _send_rays(rec: rr.RecordingStream, s: Steps) -> None:
 
 def _rgba(c) -> int:
     return (c[0] << 24) | (c[1] << 16) | (c[2] << 8) | c[3]
-
-
-_TENSOR_TYPE: list[pa.DataType] = []
-
-
-def tensor_rows(values: np.ndarray) -> rr.ComponentColumn:
-    """(n, k) -> a BarChart values column of n vectors, built as one arrow array.
-
-    rerun's Python TensorData refuses batches and one log call per step costs
-    ~0.4 ms, so the arrow struct (shape, names, dense-union buffer) is built here.
-    """
-    if not _TENSOR_TYPE:
-        _TENSOR_TYPE.append(rr.components.TensorDataBatch(np.zeros(1, np.float32)).as_arrow_array().type)
-    tmpl = _TENSOR_TYPE[0]
-    n, k = values.shape
-    shape = pa.ListArray.from_arrays(pa.array(np.arange(n + 1, dtype=np.int32)),
-                                     pa.array(np.full(n, k, np.uint64)), type=tmpl.field("shape").type)
-    union = tmpl.field("buffer").type
-    names = [f.name for f in union]
-    flat = pa.array(np.ascontiguousarray(values, np.float32).ravel())
-    children = [pa.ListArray.from_arrays(pa.array(np.arange(n + 1, dtype=np.int32) * k), flat, type=f.type)
-                if f.name == "F32" else pa.array([], type=f.type) for f in union]
-    codes = np.full(n, union.type_codes[names.index("F32")], np.int8)
-    buffer = pa.Array.from_buffers(union, n, [None, pa.py_buffer(codes.tobytes()),
-                                              pa.py_buffer(np.arange(n, dtype=np.int32).tobytes())],
-                                   children=children)
-    arr = pa.StructArray.from_arrays([shape, pa.nulls(n, tmpl.field("names").type), buffer],
-                                     fields=list(tmpl))
-    return rr.ComponentColumn(rr.BarChart.descriptor_values(), rr.components.TensorDataBatch(arr),
-                              lengths=np.ones(n, np.int64))
 
 
 def send_net(rec: rr.RecordingStream, s: Steps) -> None:
@@ -166,11 +135,16 @@ def send_net(rec: rr.RecordingStream, s: Steps) -> None:
                          columns=[tensor_rows(np.array(vals))])
 
 
-# series entity -> (label, scale applied before logging)
-_STATE_SERIES = {"steer": ("steering angle [deg]", 180 / math.pi),
-                 "wheel_left": ("left wheel [rad/s]", 1.0),
-                 "wheel_right": ("right wheel [rad/s]", 1.0),
-                 "drift": ("drift reported by the robot [m]", 1.0)}
+def _state_series(key: str) -> tuple[str, str, float]:
+    """robot_state key -> (series entity under series/, label, scale): angles in degrees."""
+    if key.startswith("steer"):
+        part = key[len("steer"):].strip("_") or "actual"
+        return f"steer/{part}", f"steering {part} [deg]", 180 / math.pi
+    if key in ("wheel_left", "wheel_right"):
+        return f"wheels/{key[6:]}", f"{key[6:]} wheel [rad/s]", 1.0
+    if key == "drift":
+        return "drift/robot", "drift reported by the robot [m]", 1.0
+    return f"state/{key}", key, 1.0
 
 
 def send_series(rec: rr.RecordingStream, s: Steps, tricycle: bool) -> None:
@@ -185,9 +159,7 @@ def send_series(rec: rr.RecordingStream, s: Steps, tricycle: bool) -> None:
     for key, values in s.state().items():
         if not tricycle and key in ("steer", "wheel_left", "wheel_right"):
             continue  # the point robot reports them as zeros: it has neither
-        label, scale = _STATE_SERIES.get(key, (key, 1.0))
-        group = {"drift": "drift/robot", "steer": "steer/actual", "wheel_left": "wheels/left",
-                 "wheel_right": "wheels/right"}.get(key, f"state/{key}")
+        group, label, scale = _state_series(key)
         series[group] = (label, values * scale)
     for name, (label, values) in series.items():
         rows = np.flatnonzero(np.isfinite(values))  # no clearance is logged as no point
