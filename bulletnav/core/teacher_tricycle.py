@@ -39,6 +39,7 @@ class TricycleTeacherConfig:
     margin: float = 0.06  # [m] footprint inflation for the check
     aim_distance: float = 0.3  # [m] travel over which a steer's heading change meets the intent
     points_per_sector: int = 4  # obstacle points spread over each occupied sector's arc
+    lookahead: float = 0.1  # [m] the context teacher's extra reach while it keeps a side
     params: TricycleParams = field(default_factory=TricycleParams)
 
     def __post_init__(self) -> None:
@@ -109,7 +110,7 @@ class TricycleTeacher:
 
     def __init__(self, config: TricycleTeacherConfig | None = None) -> None:
         self.config = config or TricycleTeacherConfig()
-        self.context = ContextTeacher(self.config.max_range)
+        self.context = ContextTeacher(self.config.max_range, self.config.lookahead)
         self.last_direction = 0  # the context teacher's output direction index
         self.last_free = np.zeros(len(STEER_ANGLES))
 
@@ -117,12 +118,14 @@ class TricycleTeacher:
         self.context.reset()
         self.last_direction = 0
 
-    def choose(self, ranges: np.ndarray, goal_distance: float, goal_bearing: float) -> int:
+    def choose(self, ranges: np.ndarray, goal_distance: float, goal_bearing: float,
+               turned: float = 0.0) -> int:
         """Steering unit for ranges (24, goal frame, from the sonar head) [m],
-        goal distance [m] and goal bearing relative to the heading [rad]."""
+        goal distance [m], goal bearing relative to the heading [rad] and how
+        far the goal direction turned since the last call [rad]."""
         assert len(ranges) == N_SECTORS
         cfg = self.config
-        self.last_direction = self.context.choose(ranges, goal_distance)
+        self.last_direction = self.context.choose(ranges, goal_distance, turned)
         intent = goal_bearing + self.last_direction * DIRECTION_STEP
         pts = sonar_points(ranges, goal_bearing, cfg.params.sonar_offset, cfg.points_per_sector)
         self.last_free = free_lengths(pts, cfg)

@@ -89,13 +89,14 @@ class TricycleTeacherNavigator:
 
     def decide(self, obs: Observation) -> TricycleCommand:
         gamma = world_goal_bearing(obs)
+        delta = 0.0
         if self._prev_gamma is not None:
             # F: the heading reached by the last step, relative to the goal direction now
             delta = float(wrap_angle(gamma - self._prev_gamma))
             psi = rep.tricycle_context_angle(obs.pose.theta, gamma)
             self.context = rep.next_context(self.context, delta, psi, self.alpha)
         self._prev_gamma = gamma
-        j = self.teacher.choose(obs.ranges, obs.goal_distance, obs.goal_bearing)
+        j = self.teacher.choose(obs.ranges, obs.goal_distance, obs.goal_bearing, delta)
         self.last_context = self.context.copy()
         self.last_inputs = np.concatenate([rep.transform_ranges(obs.ranges, obs.goal_distance,
                                                                 self.max_range), self.context])

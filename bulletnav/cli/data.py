@@ -1,0 +1,50 @@
+"""`bulletnav data reactive|context|tricycle --seed N --out FILE.npz [--size K] [--sonar ideal|realistic]`.
+
+Writes a training set like the paper's (experiments/data.py documents the
+keys) atomically; --json prints a summary (rows, trajectories, counters).
+"""
+from __future__ import annotations
+
+from bulletnav.cli.common import add_json, add_seed, nonneg_int
+
+
+def register(sub) -> None:
+    data = sub.add_parser("data", help="generate teacher datasets like the paper's (.npz)")
+    data.add_argument("kind", choices=("reactive", "context", "tricycle"))
+    add_seed(data)
+    data.add_argument("--out", required=True, metavar="FILE.npz", help="dataset file to write")
+    data.add_argument("--size", type=nonneg_int, default=0, metavar="K",
+                      help="situations or trajectories before mirroring (default: the paper's 280/30/47)")
+    data.add_argument("--sonar", choices=("ideal", "realistic"), default="ideal",
+                      help="sonar model (default ideal, as the paper's screen)")
+    data.add_argument("--sensor", choices=("bullet", "analytic"), default="bullet",
+                      help="PyBullet rayTestBatch (default) or the analytic caster")
+    data.add_argument("--worlds", type=nonneg_int, default=10, metavar="W", help="random worlds used (default 10)")
+    add_json(data)
+    data.set_defaults(func=_data)
+
+
+def _data(args) -> int:
+    from bulletnav.cli.common import atomic_write_bytes, emit_json, writable_path
+    from bulletnav.errors import UserError
+    from bulletnav.experiments.data import DataConfig, dataset_bytes, generate
+    out = writable_path(args.out, "--out")
+    if not out.name.endswith(".npz"):
+        raise UserError(f"--out {out}: the file name must end in .npz")
+    try:
+        cfg = DataConfig(args.kind, seed=args.seed, size=args.size, sonar=args.sonar,
+                         sensor=args.sensor, n_worlds=args.worlds)
+    except ValueError as err:
+        raise UserError(f"--worlds: {err}" if args.worlds < 1 else str(err)) from None
+    arrays = generate(cfg)
+    atomic_write_bytes(out, dataset_bytes(arrays))
+    import json
+    meta = json.loads(str(arrays["metadata"]))
+    summary = {k: meta[k] for k in ("kind", "rows", "trajectories", "seed", "max_range", "version")}
+    summary.update({k: meta[k] for k in ("collisions", "reached_goal", "empty_situations") if k in meta})
+    summary["out"] = str(out)
+    if args.json:
+        emit_json(summary)
+    else:
+        print(f"{out}: {summary['rows']} rows, {summary['trajectories']} trajectories ({args.kind})")
+    return 0
