@@ -1,0 +1,125 @@
+"""Tricycle and point-robot kinematics: exact arc steps, wheel speeds, odometry.
+
+The tricycle's Pose2 is the midpoint of the rear axle (x, y) and the heading
+of the chassis. With front steering angle delta and wheelbase L, the rear
+axle midpoint moves on a circle of radius L / tan(delta) (infinite when
+delta = 0), counter-clockwise for delta > 0. The footprint rectangle
+(length x width) is centred `footprint_offset` ahead of the reference point.
+
+Pure numpy + math; every layer (teachers, episodes, the PyBullet robot, the
+recorder) takes its dimensions from TricycleParams so they agree.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from bulletnav.core.geometry import Pose2, wrap_angle
+
+_STRAIGHT = 1e-9  # [1/m] curvature below which an arc is a straight line
+
+
+@dataclass(frozen=True)
+class TricycleParams:
+    """The laboratory robot of section 6 (numbers shared with urdf/tricycle.urdf)."""
+    length: float = 0.53  # [m] footprint along the heading
+    width: float = 0.46  # [m] footprint across the heading
+    wheelbase: float = 0.40  # [m] rear axle to the front wheel's steering axis
+    track: float = 0.40  # [m] between the rear wheel centres
+    wheel_radius: float = 0.06  # [m] all three wheels (inside the 0.065 m overhangs)
+    footprint_offset: float = 0.20  # [m] footprint centre ahead of the rear axle midpoint
+    sonar_offset: float = 0.20  # [m] sonar head ahead of the rear axle midpoint
+    sonar_height: float = 0.40  # [m] sonar head above the floor
+    max_steer: float = math.radians(45.0)  # [rad] |steering angle| limit
+    steer_rate: float = math.radians(120.0)  # [rad/s] steering servo slew limit
+    max_accel: float = 0.5  # [m/s^2] |d speed / dt| limit
+    max_speed: float = 0.6  # [m/s] |speed| limit
+    wheel_torque: float = 3.0  # [N m] each rear motor's torque limit (URDF effort)
+    steer_torque: float = 5.0  # [N m] steering servo's torque limit (URDF effort)
+    mass_chassis: float = 11.0  # [kg] deck with battery
+    mass_rear_wheel: float = 1.0  # [kg] each, with its motor's rotor
+    mass_front_wheel: float = 0.6  # [kg]
+    mass_fork: float = 0.3  # [kg] steering fork
+    mass_sonar: float = 0.3  # [kg] mast and transducer
+
+    def __post_init__(self) -> None:
+        positive = ("length", "width", "wheelbase", "track", "wheel_radius", "sonar_height",
+                    "max_steer", "steer_rate", "max_accel", "max_speed", "wheel_torque",
+                    "steer_torque", "mass_chassis",
+                    "mass_rear_wheel", "mass_front_wheel", "mass_fork", "mass_sonar")
+        for name in positive:
+            value = getattr(self, name)
+            if not (math.isfinite(value) and value > 0):
+                raise ValueError(f"TricycleParams.{name} must be finite and > 0, got {value}")
+        if self.max_steer >= math.pi / 2:
+            raise ValueError(f"TricycleParams.max_steer must be < 90 deg, got {self.max_steer}")
+        if self.track >= self.width:
+            raise ValueError("TricycleParams.track must be narrower than the width")
+
+    @property
+    def total_mass(self) -> float:  # [kg]
+        return (self.mass_chassis + 2 * self.mass_rear_wheel + self.mass_front_wheel
+                + self.mass_fork + self.mass_sonar)
+
+    @property
+    def min_turn_radius(self) -> float:  # [m] of the rear axle midpoint at max_steer
+        return self.wheelbase / math.tan(self.max_steer)
+
+
+def curvature(steer: float, wheelbase: float) -> float:
+    """Path curvature [1/m] of the rear axle midpoint (+ = counter-clockwise)."""
+    return math.tan(steer) / wheelbase
+
+
+def turn_radius(steer: float, wheelbase: float) -> float:
+    """Signed turning radius [m] (inf when straight)."""
+    k = curvature(steer, wheelbase)
+    return math.inf if abs(k) < _STRAIGHT else 1.0 / k
+
+
+def arc_step(pose: Pose2, kappa: float, distance: float) -> Pose2:
+    """Move `distance` [m] along a path of constant curvature kappa [1/m], exactly."""
+    x, y, th = pose
+    dth = kappa * distance
+    if abs(kappa) < _STRAIGHT:
+        return Pose2(x + distance * math.cos(th), y + distance * math.sin(th), th)
+    # chord of the arc: length 2 sin(dth/2)/kappa in the mean direction th + dth/2
+    chord = 2.0 * math.sin(dth / 2) / kappa
+    mid = th + dth / 2
+    return Pose2(x + chord * math.cos(mid), y + chord * math.sin(mid), wrap_angle(th + dth))
+
+
+def tricycle_step(pose: Pose2, steer: float, distance: float, wheelbase: float) -> Pose2:
+    """Exact pose after the rear axle midpoint travels `distance` [m] at steering angle steer [rad]."""
+    return arc_step(pose, curvature(steer, wheelbase), distance)
+
+
+def rear_wheel_speeds(steer: float, speed: float, params: TricycleParams) -> tuple[float, float]:
+    """(left, right) rear wheel angular speeds [rad/s] for a turn at `speed` [m/s] of the
+    axle midpoint: each wheel runs on its own circle, the outer one faster."""
+    half = curvature(steer, params.wheelbase) * params.track / 2
+    return (speed * (1 - half) / params.wheel_radius,
+            speed * (1 + half) / params.wheel_radius)
+
+
+def odometry_step(pose: Pose2, d_left: float, d_right: float, steer: float,
+                  params: TricycleParams) -> Pose2:
+    """Dead reckoning from rear encoder increments [rad] and the measured steering angle [rad].
+
+    Distance is the mean rolled distance of the two rear wheels; the heading
+    change comes from the steering angle (tricycle kinematics), as on a robot
+    whose encoders assume the wheels do not slip.
+    """
+    distance = params.wheel_radius * (d_left + d_right) / 2
+    return tricycle_step(pose, steer, distance, params.wheelbase)
+
+
+def point_step(xy: tuple[float, float], direction: float, step: float) -> tuple[float, float]:
+    """The point robot's move: `step` [m] in world direction `direction` [rad]."""
+    return (xy[0] + step * math.cos(direction), xy[1] + step * math.sin(direction))
+
+
+def sonar_xy(pose: Pose2, params: TricycleParams) -> tuple[float, float]:
+    """World position [m] of the sonar head for a tricycle pose."""
+    return (pose.x + params.sonar_offset * math.cos(pose.theta),
+            pose.y + params.sonar_offset * math.sin(pose.theta))
