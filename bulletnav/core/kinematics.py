@@ -14,6 +14,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+import numpy as np
+
 from bulletnav.core.geometry import Pose2, wrap_angle
 
 _STRAIGHT = 1e-9  # [1/m] curvature below which an arc is a straight line
@@ -123,3 +125,13 @@ def sonar_xy(pose: Pose2, params: TricycleParams) -> tuple[float, float]:
     """World position [m] of the sonar head for a tricycle pose."""
     return (pose.x + params.sonar_offset * math.cos(pose.theta),
             pose.y + params.sonar_offset * math.sin(pose.theta))
+
+
+def fit_circle(points) -> tuple[tuple[float, float], float]:
+    """Least-squares circle through points (N, 2): (centre, radius) [m] (Kasa's algebraic fit)."""
+    xy = np.asarray(points, float).reshape(-1, 2)
+    if len(xy) < 3:
+        raise ValueError("a circle fit needs at least 3 points")
+    a = np.column_stack([2 * xy, np.ones(len(xy))])
+    (cx, cy, c), *_ = np.linalg.lstsq(a, (xy ** 2).sum(axis=1), rcond=None)
+    return (float(cx), float(cy)), float(math.sqrt(c + cx * cx + cy * cy))
