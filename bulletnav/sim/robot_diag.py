@@ -14,6 +14,7 @@ import numpy as np
 from bulletnav.core.geometry import Pose2
 from bulletnav.core.interfaces import TricycleCommand
 from bulletnav.core.kinematics import TricycleParams, fit_circle
+from bulletnav.core.urdf_check import check_urdf
 from bulletnav.core.world import World
 from bulletnav.sim.client import connect
 from bulletnav.sim.robot import BulletTricycle
@@ -24,21 +25,33 @@ CONTROL_DT = 0.2  # [s] control step of the drives (the episodes' step)
 SETTLE = 0.4  # [s] after the ramps, before the circle fit starts
 
 
-def _robot(slip: SlipParams, params: TricycleParams, heading: float):
+def _robot(slip: SlipParams, params: TricycleParams, heading: float, urdf):
+    if urdf is not None:
+        check_urdf(urdf)  # a bad file fails before PyBullet starts (and prints its banner)
     client = connect()
-    scene = Scene(client, World("empty-floor", (100.0, 100.0)))
-    robot = BulletTricycle(client, scene, params=params, slip=slip)
+    try:
+        scene = Scene(client, World("empty-floor", (100.0, 100.0)))
+        robot = BulletTricycle(client, scene, params=params, slip=slip, urdf=urdf)
+    except BaseException:
+        client.disconnect()
+        raise
     robot.reset(Pose2(50.0, 50.0, heading))
     return client, robot
 
 
 def circle_drive(steer: float, speed: float, seconds: float, slip: SlipParams = SlipParams(),
-                 heading: float = 0.0, params: TricycleParams = TricycleParams()) -> dict:
+                 heading: float = 0.0, params: TricycleParams = TricycleParams(),
+                 urdf=None) -> dict:
     """Drive at steering angle steer [rad] and speed [m/s] for seconds [s]; measure the circle."""
     if not 0 < abs(steer) <= params.max_steer + 1e-12:
         raise ValueError(f"steer must be non-zero and within +-{math.degrees(params.max_steer)} deg")
+    radius = params.wheelbase / math.tan(abs(steer))
     ramp = max(abs(steer) / params.steer_rate, speed / params.max_accel) + SETTLE
-    client, robot = _robot(slip, params, heading)
+    arc = speed * (seconds - ramp) / radius  # [rad] of circle left for the fit
+    if arc < 1.0:
+        raise ValueError(f"{seconds:g} s leave too little of a circle after the {ramp:.1f} s ramp "
+                         f"(need at least {ramp + radius / speed:.1f} s for 1 rad of arc)")
+    client, robot = _robot(slip, params, heading, urdf)
     try:
         poses = []
         for k in range(int(round(seconds / CONTROL_DT))):
@@ -49,22 +62,20 @@ def circle_drive(steer: float, speed: float, seconds: float, slip: SlipParams = 
     finally:
         client.disconnect()
     xy = np.array([p[:2] for p in poses]).reshape(-1, 2)
-    arc = speed * len(xy) * CONTROL_DT / (params.wheelbase / math.tan(abs(steer)))
-    if len(xy) < 5 or arc < 1.0:
-        raise ValueError(f"{seconds} s leave too little of a circle after the {ramp:.1f} s ramp "
-                         "(need about 1 rad of arc)")
-    centre, radius = fit_circle(xy)
+    centre, measured = fit_circle(xy)
     dist = np.hypot(xy[:, 0] - centre[0], xy[:, 1] - centre[1])
-    return {"radius_measured": radius,
-            "radius_kinematic": params.wheelbase / math.tan(abs(steer)),
+    return {"radius_measured": measured,
+            "radius_kinematic": radius,
             "radius_spread": float(dist.max() - dist.min()),
-            "final_drift": drift, "arc_fitted": arc, "points_fitted": len(xy)}
+            "final_drift": drift, "arc_fitted": speed * len(xy) * CONTROL_DT / radius,
+            "points_fitted": len(xy)}
 
 
 def straight_drive(speed: float, distance: float, slip: SlipParams = SlipParams(),
-                   heading: float = 0.0, params: TricycleParams = TricycleParams()) -> dict:
+                   heading: float = 0.0, params: TricycleParams = TricycleParams(),
+                   urdf=None) -> dict:
     """Drive straight until odometry reads `distance` [m]; compare with the truth."""
-    client, robot = _robot(slip, params, heading)
+    client, robot = _robot(slip, params, heading, urdf)
     try:
         start = robot.true_pose()
         steps, limit = 0, int(math.ceil((distance / speed + speed / params.max_accel) / CONTROL_DT)) + 50
