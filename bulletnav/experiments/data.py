@@ -81,6 +81,7 @@ class DataConfig:
     speed: float = 0.3  # [m/s] tricycle
     dt: float = 0.2  # [s] tricycle segment duration
     empty_fraction: float = 0.1  # reactive: share of situations allowed with nothing in range
+    ideal_rays_per_sector: int = 15  # level rays per 15 deg sector of the ideal sonar (1 deg apart)
 
     def __post_init__(self) -> None:
         if self.kind not in KINDS:
@@ -91,6 +92,8 @@ class DataConfig:
             raise ValueError("--seed and --size must be >= 0 and n_worlds >= 1")
         if not (1 <= self.min_steps <= self.max_steps and self.max_segments >= 1 and self.max_warmup >= 1):
             raise ValueError("need 1 <= min_steps <= max_steps, max_segments >= 1, max_warmup >= 1")
+        if self.ideal_rays_per_sector < 1:
+            raise ValueError("ideal_rays_per_sector must be >= 1")
         for name in ("point_step", "speed", "dt"):
             if not (math.isfinite(getattr(self, name)) and getattr(self, name) > 0):
                 raise ValueError(f"{name} must be > 0")

@@ -18,18 +18,20 @@ GOAL_TOLERANCE = {"context": 0.15, "tricycle": 0.3}  # [m] SPEC section 3
 class Sensor:
     """24 goal-frame ranges in one world: PyBullet BulletSonar or the analytic sonar."""
 
-    def __init__(self, world, sonar: str, sensor: str, rng: np.random.Generator) -> None:
+    def __init__(self, world, sonar: str, sensor: str, rng: np.random.Generator,
+                 ideal_rays_per_sector: int = 15) -> None:
         from bulletnav.core.sonar_model import SonarConfig
+        config = SonarConfig(ideal_rays_per_sector=ideal_rays_per_sector)
         self.client = None
         if sensor == "analytic":
             from bulletnav.core.sonar_analytic import AnalyticSonar
-            self.sonar = AnalyticSonar(Shapes2D.from_world(world), SonarConfig(), rng, sonar)
+            self.sonar = AnalyticSonar(Shapes2D.from_world(world), config, rng, sonar)
             return
         from bulletnav.sim.client import connect
         from bulletnav.sim.scene import Scene
         from bulletnav.sim.sonar import BulletSonar
         self.client = connect()
-        self.sonar = BulletSonar(self.client, Scene(self.client, world), SonarConfig(), rng, sonar)
+        self.sonar = BulletSonar(self.client, Scene(self.client, world), config, rng, sonar)
 
     def ranges(self, xyz, ref_angle: float) -> np.ndarray:
         return np.asarray(self.sonar.scan(xyz, ref_angle, with_rays=False).ranges, float)
@@ -200,7 +202,7 @@ def originals(cfg) -> tuple[list[list[dict]], dict]:
     ss = np.random.SeedSequence(cfg.seed)
     sonar_seed, pick_seed = ss.spawn(2)
     worlds = worlds_for(cfg)
-    sensors = [Sensor(w, cfg.sonar, cfg.sensor, np.random.default_rng(s))
+    sensors = [Sensor(w, cfg.sonar, cfg.sensor, np.random.default_rng(s), cfg.ideal_rays_per_sector)
                for (_, w), s in zip(worlds, sonar_seed.spawn(len(worlds)))]
     try:
         rows, stats = GENERATORS[cfg.kind](cfg, worlds, np.random.default_rng(pick_seed), sensors)
