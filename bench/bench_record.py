@@ -2,6 +2,7 @@
 
     .venv/bin/python bench/bench_record.py            # recorder alone, synthetic-free real motions
     .venv/bin/python bench/bench_record.py --lab      # also `bulletnav lab` with and without --record-dir
+    .venv/bin/python bench/bench_record.py --lab --navigator teacher   # same 38 tasks, rule-based expert
 
 Part 1 drives the KinematicTricycle (tests/record/record_drive.py: real
 kinematics, analytic sonar ranges and 120 rays per step) and times
@@ -16,6 +17,7 @@ import os
 import sys
 import tempfile
 import time
+from dataclasses import replace
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -60,40 +62,104 @@ def part_recorder(out: Path) -> None:
         print(f"{steps:5d}  {d:8.3f}  {r:9.3f}  {1000 * r / steps:15.3f}  {size:8.0f}")
 
 
-def part_lab(out: Path) -> None:
+def _lab_argv(navigator: str, out: Path, tag: str) -> list[str]:
+    """`lab` for the context net (shipped weights); else `eval` of the same 7 lab worlds (38 tasks)."""
+    if navigator == "context":
+        return ["lab", "--json", "--no-progress", "--workers", "1", "--out", str(out / f"lab-{tag}")]
+    from bulletnav.resources import worlds_dir
+    worlds = sorted(str(p) for p in worlds_dir().glob("lab-*.toml"))
+    return ["eval", *worlds, "--navigator", navigator, "--json", "--no-progress", "--workers", "1"]
+
+
+def part_lab(out: Path, navigator: str, repeats: int) -> None:
     from bulletnav.cli import main
 
-    def run(extra: list[str]) -> float:
+    def run(tag: str, extra: list[str]) -> float:
         t0 = time.perf_counter()
-        code = main(["lab", "--json", "--workers", "1", *extra])
-        assert code in (0, 1), code
+        code = main(_lab_argv(navigator, out, tag) + extra)
+        assert code in (0, 1), f"lab run exited {code}"
         return time.perf_counter() - t0
 
-    # stdout carries the lab's JSON; keep it out of the table
+    plain, recorded = [], []
+    # the JSON goes to fd 1; keep it out of the table
+    saved = os.dup(1)
     with open(os.devnull, "w") as sink:
-        saved, sys.stdout = sys.stdout, sink
+        os.dup2(sink.fileno(), 1)
         try:
-            run([])  # warm-up: imports, weights, URDF parse
-            plain = run([])
-            recorded = run(["--record-dir", str(out / "lab")])
+            for i in range(repeats):  # alternate, so drifts in machine load hit both alike
+                plain.append(run(f"plain{i}", []))
+                recorded.append(run(f"rec{i}", ["--record-dir", str(out / "lab")]))
         finally:
-            sys.stdout = saved
+            os.dup2(saved, 1)
     files = sorted((out / "lab").glob("*.rrd"))
-    print(f"lab without recording: {plain:.2f} s; with --record-dir: {recorded:.2f} s "
-          f"({100 * (recorded / plain - 1):+.1f} %), {len(files)} recordings, "
-          f"{sum(f.stat().st_size for f in files) / 2**20:.1f} MB")
+    p, r = min(plain), min(recorded)
+    print(f"38-run lab ({navigator}), best of {repeats}: without recording {p:.2f} s "
+          f"(all: {', '.join(f'{t:.2f}' for t in plain)}); with --record-dir {r:.2f} s "
+          f"(all: {', '.join(f'{t:.2f}' for t in recorded)}): {100 * (r / p - 1):+.1f} %; "
+          f"{len(files)} files, {sum(f.stat().st_size for f in files) / 2**20:.1f} MB")
+
+
+class TimedRecorder(EpisodeRecorder):
+    """An EpisodeRecorder that adds up the wall time spent in it."""
+    spent = 0.0
+
+    def record_step(self, record) -> None:
+        t0 = time.perf_counter()
+        super().record_step(record)
+        TimedRecorder.spent += time.perf_counter() - t0
+
+    def close(self, outcome: str):
+        t0 = time.perf_counter()
+        try:
+            return super().close(outcome)
+        finally:
+            TimedRecorder.spent += time.perf_counter() - t0
+
+
+def part_lab_inprocess(out: Path, navigator: str) -> None:
+    """The 38 lab episodes in this process, each run with a timed recorder: the recorder's
+    share of the wall time, measured inside the same runs (robust to other load on the machine)."""
+    from bulletnav.core.worldfile import load_world
+    from bulletnav.experiments.episode import run_episode
+    from bulletnav.experiments.lab import lab_options
+    from bulletnav.resources import worlds_dir
+
+    opts = lab_options("", 0)
+    if navigator != "context":
+        opts = replace(opts, navigator=navigator)
+    worlds = [load_world(p) for p in sorted(worlds_dir().glob("lab-*.toml"))]
+    total = steps = 0.0
+    runs = 0
+    for world in worlds:
+        for task in range(len(world.tasks)):
+            rec = TimedRecorder(out / f"{world.name}-{task}.rrd", world, "tricycle", task, 0)
+            t0 = time.perf_counter()
+            result = run_episode(world, task, opts, recorder=rec)
+            total += time.perf_counter() - t0
+            steps += result.run["steps"]
+            runs += 1
+    spent = TimedRecorder.spent
+    print(f"{runs} lab episodes ({navigator}) in-process: {total:.2f} s, {int(steps)} steps "
+          f"({1000 * (total - spent) / steps:.2f} ms/step without the recorder); recorder {spent:.2f} s "
+          f"= {1000 * spent / runs:.0f} ms/episode, {1000 * spent / steps:.3f} ms/step: "
+          f"+{100 * spent / (total - spent):.1f} % over not recording")
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--lab", action="store_true", help="also time `bulletnav lab` with and without recording")
+    parser.add_argument("--lab", action="store_true", help="also time the 38-run lab with and without recording")
+    parser.add_argument("--navigator", default="context",
+                        help="context = `bulletnav lab`; teacher = `eval` of the lab worlds with the teacher")
+    parser.add_argument("--repeats", type=int, default=2, help="campaign pairs to time (0 = in-process only)")
     args = parser.parse_args()
     with tempfile.TemporaryDirectory() as tmp:
         out = Path(tmp)
         part_recorder(out)
         if args.lab:
             (out / "lab").mkdir()
-            part_lab(out)
+            part_lab_inprocess(out, args.navigator)
+            if args.repeats:
+                part_lab(out, args.navigator, args.repeats)
 
 
 if __name__ == "__main__":
