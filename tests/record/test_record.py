@@ -83,6 +83,20 @@ def test_one_recording_with_ids_and_a_blueprint(tricycle_file):
     assert len(reader.blueprints()) == 1
 
 
+def test_blueprint_lays_out_scene_bars_series_and_log(tricycle_file):
+    reader = rr.chunk.RrdReader(tricycle_file)
+    views = defaultdict(list)  # view class -> space origins
+    for chunk in reader.store(store=reader.blueprints()[0]).stream():
+        batch = chunk.to_record_batch()
+        if "ViewBlueprint:class_identifier" in batch.schema.names:
+            [kind] = batch.column("ViewBlueprint:class_identifier").to_pylist()[0]
+            views[kind] += [o.lstrip("/") for o in batch.column("ViewBlueprint:space_origin").to_pylist()[0]]
+    assert views["3D"] == ["world", "world"]  # the scene and the Fig. 12 sonar map
+    assert sorted(views["BarChart"]) == ["net/context", "net/inputs", "net/outputs"]
+    assert "series/drift" in views["TimeSeries"] and "series/steer" in views["TimeSeries"]
+    assert views["TextLog"] == ["events"]
+
+
 def test_entities_present(tricycle_file):
     ents = read(tricycle_file)
     for path in ("world/floor/outline", "world/walls", "world/objects/boxes", "world/objects/cylinders",
