@@ -68,6 +68,14 @@ class _NetNavigator:
         return float(wrap_angle(obs.pose.theta + obs.goal_bearing))
 
 
+def _point_command(obs: Observation, gamma: float, outputs: np.ndarray, step: float) -> PointCommand:
+    """Move in the decided direction; straight at the goal, never past it (as the teacher)."""
+    angle = rep.decode_direction(outputs)
+    if angle == 0.0:
+        step = min(step, obs.goal_distance)
+    return PointCommand(float(wrap_angle(gamma + angle)), step)
+
+
 class ReactiveNetNavigator(_NetNavigator):
     """24-H-12 point-robot net, steps of 0.06 m (paper section 4)."""
 
@@ -79,7 +87,7 @@ class ReactiveNetNavigator(_NetNavigator):
 
     def decide(self, obs: Observation) -> PointCommand:
         out = self._forward(self._ranges(obs))
-        return PointCommand(self._goal_bearing_world(obs) + rep.decode_direction(out), self.step)
+        return _point_command(obs, self._goal_bearing_world(obs), out, self.step)
 
 
 class ContextNetNavigator(_NetNavigator):
@@ -111,7 +119,7 @@ class ContextNetNavigator(_NetNavigator):
 
     def decide(self, obs: Observation) -> PointCommand:
         out = self._context_step(obs)
-        return PointCommand(self._goal_bearing_world(obs) + rep.decode_direction(out), self.step)
+        return _point_command(obs, self._goal_bearing_world(obs), out, self.step)
 
 
 class TricycleNetNavigator(ContextNetNavigator):

@@ -175,34 +175,55 @@ class _LeanBpEpoch(_FlatNet):
 
 
 class _LeanBpStoch:
-    """One update per pattern, in order; numpy on single vectors."""
+    """One update per pattern, in order; numpy on single vectors. Biases ride
+    along as the last column of augmented matrices (inputs and hidden
+    activations get a constant 1), halving the calls per update."""
 
     def __init__(self, net: NetWeights, x: np.ndarray, t: np.ndarray, config: TrainConfig) -> None:
-        self.w = {n: getattr(net, n).astype(np.float64).copy() for n in TENSORS}
-        self.v: dict[str, np.ndarray] | None = None
-        self.x, self.t, self.lr, self.momentum = x, t, config.lr, config.momentum
+        self.h = net.spec.hidden
+        self.w1 = np.concatenate([net.w1, net.b1[:, None]], axis=1)  # (H, n_in + 1)
+        self.w2 = np.concatenate([net.w2, net.b2[:, None]], axis=1)  # (n_out, H + 1)
+        self.v1 = self.v2 = None  # momentum terms (torch.optim.SGD buffers)
+        self.x = np.concatenate([x, np.ones((len(x), 1))], axis=1)
+        self.t, self.lr, self.momentum = t, config.lr, config.momentum
+        self.ha = np.ones(self.h + 1)
+
+    @staticmethod
+    def _sigmoid_(z: np.ndarray) -> np.ndarray:
+        np.negative(z, out=z)
+        np.exp(z, out=z)
+        z += 1.0
+        return np.reciprocal(z, out=z)
 
     def epoch(self) -> None:
-        w1, b1, w2, b2 = (self.w[n] for n in TENSORS)
-        for xp, tp in zip(self.x, self.t):
-            h = 1.0 / (1.0 + np.exp(-(w1 @ xp + b1)))
-            o = 1.0 / (1.0 + np.exp(-(w2 @ h + b2)))
-            d2 = (o - tp) * o * (1.0 - o)
-            d1 = (d2 @ w2) * h * (1.0 - h)
-            self._update({"w1": np.outer(d1, xp), "b1": d1, "w2": np.outer(d2, h), "b2": d2})
+        with np.errstate(over="ignore"):  # e^-z = inf for very negative z: the sigmoid is 0, right
+            self._epoch()
 
-    def _update(self, grads: dict[str, np.ndarray]) -> None:
-        if self.v is None:
-            self.v = {n: g.copy() for n, g in grads.items()}
+    def _epoch(self) -> None:
+        w1, w2, ha, h_n = self.w1, self.w2, self.ha, self.h
+        for xp, tp in zip(self.x, self.t):
+            h = self._sigmoid_(w1 @ xp)
+            ha[:h_n] = h
+            o = self._sigmoid_(w2 @ ha)
+            d2 = (o - tp) * o * (1.0 - o)
+            d1 = (d2 @ w2[:, :h_n]) * h * (1.0 - h)
+            self._update(np.multiply.outer(d1, xp), np.multiply.outer(d2, ha))
+
+    def _update(self, g1: np.ndarray, g2: np.ndarray) -> None:
+        if self.v1 is None:
+            self.v1, self.v2 = g1, g2
         else:
-            for n, g in grads.items():
-                self.v[n] *= self.momentum
-                self.v[n] += g
-        for n in TENSORS:
-            self.w[n] -= self.lr * self.v[n]
+            self.v1 *= self.momentum
+            self.v1 += g1
+            self.v2 *= self.momentum
+            self.v2 += g2
+        self.w1 -= self.lr * self.v1
+        self.w2 -= self.lr * self.v2
 
     def weights(self, net: NetWeights) -> NetWeights:
-        return NetWeights(net.spec, *(self.w[n].copy() for n in TENSORS), meta=net.meta)
+        h = self.h
+        return NetWeights(net.spec, self.w1[:, :-1].copy(), self.w1[:, -1].copy(),
+                          self.w2[:, :h].copy(), self.w2[:, h].copy(), meta=net.meta)
 
 
 def _lean_trainer(net, x, t, config):

@@ -75,7 +75,8 @@ class NetSpec:
 
 
 def _sigmoid(z: np.ndarray) -> np.ndarray:
-    return 1.0 / (1.0 + np.exp(-z))
+    """1 / (1 + e^-z) written with tanh: no overflow warning for large |z|."""
+    return 0.5 + 0.5 * np.tanh(0.5 * z)
 
 
 @dataclass(frozen=True)

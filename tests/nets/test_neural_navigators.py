@@ -51,7 +51,14 @@ def test_most_active_output_decides_the_world_direction():
     nav = ReactiveNetNavigator(net=_peaked("reactive", 2, 3))  # unit 3 = 90 deg left of the goal
     nav.reset(TASK)
     cmd = nav.decide(_obs(goal=(0.0, 3.0)))  # goal straight north
-    assert math.isclose(math.remainder(cmd.direction, 2 * math.pi), math.pi, abs_tol=1e-12)
+    assert math.isclose(abs(cmd.direction), math.pi, abs_tol=1e-12)
+
+
+def test_a_step_straight_at_the_goal_stops_on_it():
+    nav = ContextNetNavigator(net=_peaked("context", 2, 0), step=0.2)
+    nav.reset(TASK)
+    assert nav.decide(_obs(x=2.9)).step == pytest.approx(0.1)
+    assert nav.decide(_obs(x=2.0)).step == 0.2
 
 
 def test_context_starts_at_zero_then_follows_equation_4():

@@ -1,0 +1,72 @@
+"""`bulletnav train --net reactive|context|tricycle --algo rprop|bpepoch|bpstoch
+[--hidden H] --epochs N --seed S [--data FILE.npz] --out FILE [--json]`.
+
+Trains one net and writes one weights file (safetensors: the weights plus a
+JSON metadata document holding the exact command that reproduces the file)
+atomically. Without --data the dataset is generated from --seed by the
+shipped generator. --impl torch runs the stock torch.optim loop instead of
+the lean one (same updates, see bulletnav/nets/train.py).
+"""
+from __future__ import annotations
+
+import sys
+import time
+
+from bulletnav.cli.common import add_json, add_seed, emit_json, nonneg_int, positive_int, writable_path
+
+NETS = ("reactive", "context", "tricycle")
+ALGOS = ("rprop", "bpepoch", "bpstoch")
+
+
+def register(sub) -> None:
+    p = sub.add_parser("train", help="train a navigator net (BPEPOCH, BPSTOCH, RPROP)")
+    p.add_argument("--net", required=True, choices=NETS, help="reactive 24-H-12, context 36-18-12, "
+                   "tricycle 36-18-7")
+    p.add_argument("--algo", required=True, choices=ALGOS, help="training algorithm")
+    p.add_argument("--hidden", type=positive_int, default=None, metavar="H",
+                   help="hidden units (default 6 reactive, 18 context and tricycle)")
+    p.add_argument("--epochs", required=True, type=nonneg_int, metavar="N", help="iterations")
+    add_seed(p)
+    p.add_argument("--data", metavar="FILE.npz", default=None,
+                   help="dataset from `bulletnav data` (default: generated from --seed)")
+    p.add_argument("--out", required=True, metavar="FILE", help="weights file to write (.safetensors)")
+    p.add_argument("--impl", choices=("lean", "torch"), default="lean",
+                   help="lean loop (default) or the stock torch.optim loop")
+    p.add_argument("--timings", action="store_true", help="put the training time in the JSON")
+    add_json(p)
+    p.set_defaults(func=_train)
+
+
+def _train(args) -> int:
+    from bulletnav.errors import UserError
+    from bulletnav.experiments.training import TrainRequest, train_request
+    from bulletnav.nets.weights import save_weights
+
+    if args.hidden is not None and args.hidden > 1024:
+        raise UserError(f"--hidden {args.hidden}: at most 1024")
+    out = writable_path(args.out, "--out")
+    req = TrainRequest(args.net, args.algo, args.epochs, args.seed, args.hidden or 0,
+                       args.data or "", args.impl)
+    start = time.perf_counter()
+    net, result, ts = train_request(req, args.out)
+    save_weights(out, net)
+    doc = _summary(net.meta, net.spec, str(out))
+    if args.timings:
+        doc["seconds"] = round(time.perf_counter() - start, 3)
+        doc["train_seconds"] = round(result.seconds, 3)
+    if args.json:
+        emit_json(doc)
+    else:
+        e = doc["errors"]
+        print(f"{net.spec.label()} {args.net} net, {args.algo.upper()} {args.epochs} epochs on "
+              f"{ts.patterns} patterns: avg {e['avg_error_pct']:.2f} %, worst {e['worst_error_pct']:.2f} % "
+              f"-> {out}", file=sys.stdout)
+    return 0
+
+
+def _summary(meta: dict, spec, out: str) -> dict:
+    return {"net": spec.kind, "architecture": list(spec.layers), "algo": meta["algorithm"],
+            "epochs": meta["epochs"], "seed": meta["seed"], "out": out,
+            "dataset": {"sha256": meta["dataset_sha256"], "patterns": meta["patterns"],
+                        "trajectories": meta["trajectories"], "source": meta["dataset_source"]},
+            "errors": meta["final_errors"], "command": meta["command"]}
