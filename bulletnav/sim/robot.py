@@ -30,8 +30,8 @@ from bulletnav.sim.robot_parts import (JOINT_NAMES, SONAR_LINK, JointInfo, Joint
 
 __all__ = ["BulletTricycle", "SlipParams", "JointInfo", "DRIVE_PHYSICS_DT"]
 
-DRIVE_PHYSICS_DT = 1.0 / 40.0  # [s] physics step while driving
-DRIVE_SOLVER_ITERATIONS = 50  # PyBullet's default; fewer bends the circles (bench_robot.py)
+DRIVE_PHYSICS_DT = 1.0 / 30.0  # [s] physics step while driving (6 per 0.2 s control step)
+DRIVE_SOLVER_ITERATIONS = 50  # PyBullet default; at 20 the slip drift depends on the heading (bench_robot.py)
 # Steering servo gains (PyBullet's PD on the joint, per physics step): stiff
 # enough to follow a 120 deg/s slew without lag, yet stable at DRIVE_PHYSICS_DT.
 STEER_POSITION_GAIN = 0.6
@@ -51,6 +51,8 @@ class BulletTricycle:
             raise ValueError(f"physics_dt must be in (0, 0.05] s, got {physics_dt}")
         self.client, self.scene, self.params, self.slip = client, scene, params, slip
         self.physics_dt = physics_dt
+        pb = pybullet_module()
+        self._POSITION_CONTROL, self._VELOCITY_CONTROL = pb.POSITION_CONTROL, pb.VELOCITY_CONTROL
         client.setTimeStep(physics_dt)
         client.setPhysicsEngineParameter(numSolverIterations=int(solver_iterations))
         self.body = load_tricycle(client, urdf, [0, 0, params.wheel_radius + _SPAWN_LIFT], [0, 0, 0, 1],
@@ -66,7 +68,7 @@ class BulletTricycle:
         self._obstacles = set(scene.obstacle_ids)
         apply_slip(client, self.body, scene.ground, self.joints, slip)
         # the front wheel rolls freely: switch off PyBullet's default velocity motor
-        client.setJointMotorControl2(self.body, self._front, pybullet_module().VELOCITY_CONTROL, force=0)
+        client.setJointMotorControl2(self.body, self._front, self._VELOCITY_CONTROL, force=0)
         self.reset(Pose2(0.0, 0.0, 0.0))
 
     # ---- Robot protocol --------------------------------------------------
@@ -84,6 +86,7 @@ class BulletTricycle:
         self._encoders = self._read_encoders()
         self._odom = pose
         self._collided = False
+        self._steer_sent = None
         self._set_steering(0.0)
         self._set_wheels(0.0, 0.0)
 
@@ -159,15 +162,16 @@ class BulletTricycle:
 
     def _set_steering(self, angle: float, rate: float = 0.0) -> None:
         """Servo to `angle` [rad], feeding forward the target's slew `rate` [rad/s]."""
-        p = pybullet_module()
-        self.client.setJointMotorControl2(self.body, self._steer_j, p.POSITION_CONTROL,
+        if (angle, rate) == self._steer_sent:
+            return  # PyBullet keeps the last motor setting; a call per physics step costs
+        self._steer_sent = (angle, rate)
+        self.client.setJointMotorControl2(self.body, self._steer_j, self._POSITION_CONTROL,
                                           targetPosition=angle, targetVelocity=rate,
                                           force=self.params.steer_torque,
                                           positionGain=STEER_POSITION_GAIN,
                                           velocityGain=STEER_VELOCITY_GAIN)
 
     def _set_wheels(self, left: float, right: float) -> None:
-        p = pybullet_module()
         torque = self.params.wheel_torque
-        self.client.setJointMotorControlArray(self.body, [self._left, self._right], p.VELOCITY_CONTROL,
+        self.client.setJointMotorControlArray(self.body, [self._left, self._right], self._VELOCITY_CONTROL,
                                               targetVelocities=[left, right], forces=[torque, torque])
