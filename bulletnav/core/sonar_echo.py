@@ -19,15 +19,10 @@ def incidence(dirs: np.ndarray, normals: np.ndarray) -> np.ndarray:
     return np.arccos(np.clip(-np.einsum("nk,nk->n", dirs, normals), -1.0, 1.0))
 
 
-def returns_into_beam(config: SonarConfig, layout: RayLayout, normals: np.ndarray) -> np.ndarray:
-    """Does the mirrored ray, reversed, lie inside the ping's cone? (N,) bool."""
-    d = layout.dirs
-    back = -(d - 2.0 * np.einsum("nk,nk->n", d, normals)[:, None] * normals)
-    azimuth = np.arctan2(back[:, 1], back[:, 0]) - layout.axis
-    azimuth = (azimuth + np.pi) % (2 * np.pi) - np.pi
-    elevation = np.arcsin(np.clip(back[:, 2], -1.0, 1.0))
-    return (np.abs(azimuth) <= config.half_angle + _EPS) & \
-        (np.abs(elevation) <= config.vertical_half_angle + _EPS)
+def axis_incidence(layout: RayLayout, normals: np.ndarray) -> np.ndarray:
+    """Angle (N,) [rad] between each ray's ping axis (level) and the reversed normal it hit."""
+    axis = np.column_stack([np.cos(layout.axis), np.sin(layout.axis), np.zeros(len(layout.axis))])
+    return incidence(axis, normals)
 
 
 def ray_echoes(config: SonarConfig, layout: RayLayout, hits: RayHits, rng: np.random.Generator) -> np.ndarray:
@@ -38,7 +33,7 @@ def ray_echoes(config: SonarConfig, layout: RayLayout, hits: RayHits, rng: np.ra
     inc = incidence(layout.dirs, hits.normal)
     smooth = inc <= config.smooth_critical_angle + _EPS
     if config.specular_receive:
-        smooth &= returns_into_beam(config, layout, hits.normal)
+        smooth &= axis_incidence(layout, hits.normal) <= config.smooth_critical_angle + _EPS
     with np.errstate(invalid="ignore"):
         p = np.where(inc <= config.corrugated_max_incidence + _EPS,
                      np.cos(np.minimum(inc, np.pi / 2)) ** config.corrugated_exponent, 0.0)

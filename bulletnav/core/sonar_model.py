@@ -10,10 +10,13 @@ nearest echo (first echo) and, per sector, the shortest ping.
 Echo rules, each with an off switch in SonarConfig:
 - smooth surfaces reflect like a mirror: a ray echoes only if its incidence
   (angle to the surface normal) is at most the critical angle (22.5 deg, the
-  rule Webots uses) and, with `specular_receive`, the mirrored ray comes back
-  inside the beam (two-way beam pattern). A smooth plane is then seen only
-  while its perpendicular lies in the beam, so it vanishes when oblique and
-  looks narrower than the beam.
+  rule Webots uses) and, with `specular_receive`, so is the incidence measured
+  from the ping's axis: the transducer listens along its axis, so a mirror
+  patch must face the axis too (two-way rule). Without it a cone's edge ray
+  would rescue an oblique wall (a wall at 30 deg has rays at 17.5 deg inside a
+  12.5 deg cone); with it a smooth plane vanishes once the ping meets it more
+  than 22.5 deg off its normal, whatever the cone, and it is seen over a
+  narrower sweep than a corrugated one.
 - corrugated surfaces scatter: a ray echoes with probability
   cos(incidence)**corrugated_exponent up to `corrugated_max_incidence` (near
   grazing), so any part of the object inside the beam can answer, which is why
@@ -48,7 +51,7 @@ class SonarConfig:
     min_range: float = 0.15  # [m] blanking: echoes nearer than this are not heard (0: off)
     max_range: float = 3.0  # [m] listening time; beyond it no echo
     smooth_critical_angle: float = math.radians(22.5)  # [rad] smooth: no echo above this incidence (pi/2: off)
-    specular_receive: bool = True  # smooth: the mirrored ray must come back inside the beam (False: off)
+    specular_receive: bool = True  # smooth: incidence from the ping axis must pass too (False: per ray only)
     corrugated_max_incidence: float = math.radians(85.0)  # [rad] corrugated: no echo beyond (near grazing)
     corrugated_exponent: float = 1.0  # echo probability cos(incidence)**this (0: always echoes)
     noise_rel: float = 0.01  # range noise sigma proportional to range (0: off)

@@ -17,7 +17,7 @@ from bulletnav.core.sonar_echo import reduce_hits
 from bulletnav.core.sonar_model import MODES, RayHits, SonarConfig, SonarScan, layout_rays
 
 MAX_BATCH = 16383  # rays per rayTestBatch call
-_STEP_THROUGH = 1e-4  # [m] past an ignored body's surface before casting again
+_STEP_THROUGH = 5e-3  # [m] past an ignored body's surface (beyond its 1 mm collision margin)
 _MAX_PASSES = 4  # ignored bodies a ray may pass through
 
 

@@ -1,0 +1,63 @@
+"""`bulletnav sonar study`: characterise the sonar model (widths, echo loss, gaps)."""
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+from bulletnav.cli.common import (add_json, add_seed, atomic_write_bytes, atomic_write_text, emit_json,
+                                  positive_int, writable_path)
+from bulletnav.errors import UserError
+
+
+def register(sub) -> None:
+    sonar = sub.add_parser("sonar", help="the sonar model: study")
+    ssub = sonar.add_subparsers(dest="sonar_command", metavar="ACTION", parser_class=type(sonar))
+    ssub.required = True
+    study = ssub.add_parser("study", help="apparent widths, echo loss against incidence, narrowest free gap")
+    add_seed(study)
+    study.add_argument("--out", default="sonar-study", metavar="DIR",
+                       help="folder for the CSV and PNG files (default sonar-study)")
+    study.add_argument("--trials", type=positive_int, default=20, metavar="N",
+                       help="scans per setting (echo loss: 5 N pings per incidence); default 20")
+    add_json(study)
+    study.set_defaults(func=_study)
+
+
+def _out_dir(text: str) -> Path:
+    out = Path(text)
+    if out.exists() and not out.is_dir():
+        raise UserError(f"--out {out}: exists and is not a folder")
+    if not out.exists():
+        writable_path(out, "--out")
+        out.mkdir()
+    elif not writable_path(out / "x", "--out"):
+        raise UserError(f"--out {out}: not writable")
+    return out
+
+
+def _study(args) -> int:
+    from bulletnav.experiments.sonar_study import run_study
+    from bulletnav.plots.sonar import echo_loss_plot, gap_plot, width_plot
+    out = _out_dir(args.out)
+    doc, rows, tables = run_study(seed=args.seed, trials=args.trials)
+    for name, text in tables.items():
+        atomic_write_text(out / name, text)
+    atomic_write_bytes(out / "sonar_width.png", width_plot(rows["width"], doc["true_width_deg"]))
+    atomic_write_bytes(out / "sonar_echo_loss.png", echo_loss_plot(rows["loss"]))
+    atomic_write_bytes(out / "sonar_gap.png", gap_plot(rows["gap"], doc["narrowest_free_gap_m"]))
+    if args.json:
+        emit_json(doc)
+    _summary(doc, out)
+    return 0
+
+
+def _summary(doc: dict, out: Path) -> None:
+    w, t, g = doc["apparent_width_deg"], doc["true_width_deg"], doc["narrowest_free_gap_m"]
+    lines = [f"apparent width [deg]  box: corrugated {w['box']['corrugated']:.1f}, smooth "
+             f"{w['box']['smooth']:.1f} (true {t['box']:.1f}); cylinder: corrugated "
+             f"{w['cylinder']['corrugated']:.1f}, smooth {w['cylinder']['smooth']:.1f} (true {t['cylinder']:.1f})",
+             "echo loss smooth/corrugated: " + ", ".join(f"{r[0]:.0f} deg {r[1]:.2f}/{r[2]:.2f}"
+                                                        for r in doc["echo_loss_vs_incidence"][::2]),
+             f"narrowest free gap [m]  corrugated {g['corrugated']}, smooth {g['smooth']}",
+             f"files in {out}/"]
+    sys.stderr.write("\n".join(lines) + "\n")
