@@ -44,10 +44,8 @@ class Setup:
         return max(0.0, float(clearance(self.shapes, pts).min()) - self.radius)
 
     def scan(self, position_xyz, ref_angle: float, with_rays: bool):
-        """One sonar scan; the analytic path can skip building rays nobody records."""
-        if self.client is None:
-            return self.sonar.scan(position_xyz, ref_angle, with_rays=with_rays)
-        return self.sonar.scan(position_xyz, ref_angle)
+        """One sonar scan; rays are built only when someone records them."""
+        return self.sonar.scan(position_xyz, ref_angle, with_rays=with_rays)
 
     def close(self) -> None:
         for closer in self._closers:
@@ -78,13 +76,14 @@ def _robot(shapes: Shapes2D, opts: EpisodeOptions, client, scene):
     return BulletTricycle(client, scene, slip=SlipParams() if opts.slip else SlipParams.off())
 
 
-def _sonar(shapes: Shapes2D, opts: EpisodeOptions, client, scene, rng):
+def _sonar(shapes: Shapes2D, opts: EpisodeOptions, client, scene, rng, robot):
     from bulletnav.core.sonar_model import SonarConfig
     if client is None:
         from bulletnav.core.sonar_analytic import AnalyticSonar
         return AnalyticSonar(shapes, SonarConfig(), rng, opts.sonar)
     from bulletnav.sim.sonar import BulletSonar
-    return BulletSonar(client, scene, SonarConfig(), rng, opts.sonar)
+    own = (robot.body,) if hasattr(robot, "body") else ()  # the sonar looks through its own robot
+    return BulletSonar(client, scene, SonarConfig(), rng, opts.sonar, ignore_bodies=own)
 
 
 def _navigator(opts: EpisodeOptions):
@@ -117,7 +116,7 @@ def build_setup(world: World, task: Task, opts: EpisodeOptions,
     try:
         robot = _robot(shapes, opts, client, scene)
         robot.reset(Pose2(*task.start))
-        sonar = _sonar(shapes, opts, client, scene, np.random.default_rng(sonar_seed))
+        sonar = _sonar(shapes, opts, client, scene, np.random.default_rng(sonar_seed), robot)
         navigator = _navigator(opts)
         navigator.reset(task)
     except BaseException:

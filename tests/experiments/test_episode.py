@@ -69,3 +69,13 @@ def test_bad_task_and_bad_options():
     assert EpisodeOptions(robot="point").resolved().dynamics == "kinematic"
     assert EpisodeOptions(robot="point", navigator="reactive").resolved().step == 0.06
     assert EpisodeOptions().resolved().pose == "odometry"
+
+
+def test_bullet_sonar_looks_through_its_own_robot():
+    """The PyBullet sonar sits on the URDF robot: its first scan must equal the
+    kinematic (no robot body) scan from the same pose."""
+    opts = dict(navigator="teacher", robot="tricycle", sonar="ideal", pose="truth", max_steps=1)
+    kin = run_episode(WORLD, 0, EpisodeOptions(dynamics="kinematic", **opts)).steps[0].ranges
+    bul = run_episode(WORLD, 0, EpisodeOptions(dynamics="bullet", **opts)).steps[0].ranges
+    assert np.isfinite(kin).any()
+    np.testing.assert_allclose(bul, kin, atol=0.02)
