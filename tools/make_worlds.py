@@ -125,7 +125,7 @@ def sim_worlds() -> list[World]:
                for i in range(5) for j in range(4)]
     return [
         generated("sim-1-scatter", SIM.format(i=1, what="scattered boxes and cylinders"), 11, sim_config(14, "scatter")),
-        generated("sim-2-scatter", SIM.format(i=2, what="scattered boxes and cylinders"), 12, sim_config(18, "scatter")),
+        generated("sim-2-scatter", SIM.format(i=2, what="scattered boxes and cylinders"), 23, sim_config(14, "scatter")),
         generated("sim-3-clusters", SIM.format(i=3, what="objects set 1.0-1.6 m apart"), 13, sim_config(12, "grow", 1.6)),
         generated("sim-4-clusters", SIM.format(i=4, what="objects set 1.0-1.4 m apart"), 14, sim_config(14, "grow", 1.4)),
         generated("sim-5-mixed", SIM.format(i=5, what="objects set 1.0-2.0 m apart"), 15, sim_config(12, "grow", 2.0)),
@@ -166,7 +166,9 @@ def main(argv=None) -> int:
         print(f"{world.name:22s} {len(world.boxes):3d} boxes {len(world.cylinders):3d} cylinders "
               f"{len(world.tasks):3d} tasks  gaps {lo:.3f}..{hi:.3f} m")
         if args.check:
-            differ += not path.exists() or path.read_text(encoding="utf-8") != text
+            if not path.exists() or path.read_text(encoding="utf-8") != text:
+                differ += 1
+                print(f"differs: {path}", file=sys.stderr)
         else:
             path.write_text(text, encoding="utf-8")
     if differ:

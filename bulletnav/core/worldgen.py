@@ -136,11 +136,12 @@ def _violations(objs: list[Obj], gap: float) -> list[tuple[int, int, float]]:
 def separate(objs: list[Obj], cfg: RandomWorldConfig) -> list[Obj]:
     """Push too-close pairs apart along the line of their centres, in rounds."""
     target = cfg.gap + GAP_SLACK
-    objs = list(objs)
+    objs, history = list(objs), []
     for _ in range(cfg.separation_rounds):
         bad = _violations(objs, target)
-        if not bad:
-            break
+        history.append(len(bad))
+        if not bad or (len(history) > 10 and min(history[-10:]) >= history[-11]):
+            break  # done, or too crowded to settle: pruning takes it from here
         for i, j, g in bad:
             d = np.subtract(objs[j].center, objs[i].center)
             d = d / np.linalg.norm(d) if np.linalg.norm(d) > 1e-9 else np.array([1.0, 0.0])

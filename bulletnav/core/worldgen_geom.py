@@ -30,13 +30,9 @@ def _cross(o: Pt, a: Pt, b: Pt) -> float:
 
 
 def segments_cross(a: Pt, b: Pt, c: Pt, d: Pt) -> bool:
-    """Do segments ab and cd intersect (touching counts)?"""
-    d1, d2 = _cross(c, d, a), _cross(c, d, b)
-    d3, d4 = _cross(a, b, c), _cross(a, b, d)
-    if ((d1 > 0) != (d2 > 0)) and ((d3 > 0) != (d4 > 0)) and d1 * d2 != 0 and d3 * d4 != 0:
-        return True
-    return min(point_segment_distance(a, c, d), point_segment_distance(b, c, d),
-               point_segment_distance(c, a, b), point_segment_distance(d, a, b)) == 0.0
+    """Do segments ab and cd cross at a point inside both (a proper crossing)?
+    Touching and collinear overlaps are left to the endpoint distances."""
+    return (_cross(c, d, a) * _cross(c, d, b) < 0) and (_cross(a, b, c) * _cross(a, b, d) < 0)
 
 
 def segment_segment_distance(a: Pt, b: Pt, c: Pt, d: Pt) -> float:
@@ -65,11 +61,25 @@ def _edges(poly: Sequence[Pt]):
     return [(poly[i], poly[(i + 1) % n]) for i in range(n)]
 
 
+def _separated(p: Sequence[Pt], q: Sequence[Pt]) -> bool:
+    """Separating-axis test: does an edge normal of p or q split them?"""
+    for poly in (p, q):
+        for (ax, ay), (bx, by) in _edges(poly):
+            nx, ny = ay - by, bx - ax
+            pp = [nx * x + ny * y for x, y in p]
+            qq = [nx * x + ny * y for x, y in q]
+            if max(pp) < min(qq) or max(qq) < min(pp):
+                return True
+    return False
+
+
 def polygon_polygon_distance(p: Sequence[Pt], q: Sequence[Pt]) -> float:
-    """Distance between two convex polygons' areas (0 if they overlap) [m]."""
-    if inside_convex(p[0], q) or inside_convex(q[0], p):
+    """Distance between two convex polygons' areas (0 if they overlap) [m].
+    Apart, the nearest points include a vertex of one of them."""
+    if not _separated(p, q):
         return 0.0
-    return min(segment_segment_distance(a, b, c, d) for a, b in _edges(p) for c, d in _edges(q))
+    return min(min(point_segment_distance(v, a, b) for v in p for a, b in _edges(q)),
+               min(point_segment_distance(v, a, b) for v in q for a, b in _edges(p)))
 
 
 def object_gap(u: Obj, v: Obj) -> float:

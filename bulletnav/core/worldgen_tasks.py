@@ -11,7 +11,6 @@ keep their clearances.
 from __future__ import annotations
 
 import math
-from collections import deque
 from dataclasses import dataclass
 from typing import Sequence
 
@@ -19,7 +18,7 @@ import numpy as np
 
 from bulletnav.core.geometry import Shapes2D, clearance
 from bulletnav.core.world import ROBOT_CLEARANCE, Task, World
-from bulletnav.core.worldgen_geom import Obj, segment_object_distance
+from bulletnav.core.worldgen_geom import Obj, bounding_radius, point_segment_distance, segment_object_distance
 
 
 @dataclass(frozen=True)
@@ -90,23 +89,26 @@ def _shapes(objs: Sequence[Obj], arena) -> Shapes2D:
 
 
 def _label(free: np.ndarray) -> np.ndarray:
-    """4-connected component labels of a boolean grid; -1 where blocked."""
-    labels = np.full(free.shape, -1, dtype=np.int64)
-    nx, ny = free.shape
-    current = 0
-    for start in zip(*np.nonzero(free)):
-        if labels[start] >= 0:
-            continue
-        labels[start] = current
-        queue = deque([start])
-        while queue:
-            i, j = queue.popleft()
-            for a, b in ((i + 1, j), (i - 1, j), (i, j + 1), (i, j - 1)):
-                if 0 <= a < nx and 0 <= b < ny and free[a, b] and labels[a, b] < 0:
-                    labels[a, b] = current
-                    queue.append((a, b))
-        current += 1
-    return labels
+    """4-connected component labels of a boolean grid (the smallest flat index
+    in the component); -1 where blocked. Min-label propagation, vectorised,
+    with pointer jumping (a cell takes its label's label) so that long
+    winding components settle in few sweeps."""
+    big = free.size
+    labels = np.where(free, np.arange(big).reshape(free.shape), big)
+    while True:
+        new = labels.copy()
+        np.minimum(new[1:], labels[:-1], out=new[1:])
+        np.minimum(new[:-1], labels[1:], out=new[:-1])
+        np.minimum(new[:, 1:], labels[:, :-1], out=new[:, 1:])
+        np.minimum(new[:, :-1], labels[:, 1:], out=new[:, :-1])
+        new[~free] = big
+        flat = np.append(new.ravel(), big)
+        for _ in range(4):
+            flat = flat[flat]
+        new = flat[:-1].reshape(free.shape)
+        if np.array_equal(new, labels):
+            return np.where(free, labels, -1)
+        labels = new
 
 
 def task_problems(objs: Sequence[Obj], arena, task: Task, rules: TaskRules,
@@ -133,14 +135,21 @@ def _problems(objs, arena, task: Task, rules: TaskRules, space: FreeSpace | None
         yield f"start {near[0]:.3f} m from an object (< {rules.start_clearance})"
     if near[1] < rules.goal_clearance:
         yield f"goal {near[1]:.3f} m from an object (< {rules.goal_clearance})"
-    if not objs or min(segment_object_distance((sx, sy), (gx, gy), o) for o in objs) >= rules.block_margin:
+    if not _any_within((sx, sy), (gx, gy), objs, rules.block_margin):
         yield "trivial: the straight line from start to goal passes clear of every object"
     ahead = (sx + rules.ahead_distance * math.cos(heading), sy + rules.ahead_distance * math.sin(heading))
-    if objs and min(segment_object_distance((sx, sy), ahead, o) for o in objs) < rules.ahead_clearance:
+    if _any_within((sx, sy), ahead, objs, rules.ahead_clearance):
         yield f"start faces an object within {rules.ahead_distance} m"
     space = space or FreeSpace(objs, arena, rules.passage_radius, rules.grid_step)
     if not space.connects((sx, sy), (gx, gy)):
         yield f"no passage {2 * rules.passage_radius:.2f} m wide from start to goal"
+
+
+def _any_within(a, b, objs: Sequence[Obj], margin: float) -> bool:
+    """Does segment ab pass closer than margin [m] to any object? (A bounding
+    circle rules most objects out before the exact distance.)"""
+    return any(point_segment_distance(o.center, a, b) - bounding_radius(o) < margin
+               and segment_object_distance(a, b, o) < margin for o in objs)
 
 
 def _draw(rng: np.random.Generator, arena, rules: TaskRules) -> Task:
