@@ -20,6 +20,7 @@ ARC_COLOR = (255, 200, 0, 255)
 BELIEVED_ARC_COLOR = (255, 140, 0, 200)
 ECHO_RAY_COLOR = (80, 190, 255, 60)
 LOST_RAY_COLOR = (255, 60, 60, 110)
+MISS_RAY_COLOR = (150, 150, 150, 25)
 LOST_POINT_COLOR = (255, 40, 40, 255)
 
 
@@ -98,6 +99,12 @@ def send_sonar(rec: rr.RecordingStream, s: Steps, goal: tuple[float, float],
 
 
 def _send_rays(rec: rr.RecordingStream, s: Steps) -> None:
+    """Rays coloured by what came back: echo (blue), lost echo (red, its end marked),
+    nothing within range (faint grey).
+
+    SonarRays has no hit flag: a ray that met nothing stops at the cone's full
+    range, the longest of the episode, so shorter rays without echo are the lost ones.
+    """
     rays = [r.rays for r in s.records]
     if all(r is None for r in rays):
         return
@@ -106,14 +113,16 @@ def _send_rays(rec: rr.RecordingStream, s: Steps) -> None:
     origins = np.concatenate([r.origins for r in present]).reshape(-1, 3)
     ends = np.concatenate([r.ends for r in present]).reshape(-1, 3)
     echo = np.concatenate([np.asarray(r.echo, bool) for r in present])
-    colors = np.where(echo, _rgba(ECHO_RAY_COLOR), _rgba(LOST_RAY_COLOR)).astype(np.uint32)
+    reach = np.linalg.norm(ends - origins, axis=1)
+    lost = ~echo & (reach < reach.max(initial=0.0) * (1 - 1e-6))
+    colors = np.where(echo, _rgba(ECHO_RAY_COLOR), np.where(lost, _rgba(LOST_RAY_COLOR), _rgba(MISS_RAY_COLOR)))
     rec.send_columns("world/robot/sonar/rays", indexes=s.index(), strict=True,
                      columns=[strips_column(np.stack([origins, ends], axis=1), lengths),
-                              *rr.LineStrips3D.columns(colors=colors).partition(lengths)])
+                              *rr.LineStrips3D.columns(colors=colors.astype(np.uint32)).partition(lengths)])
     step_of_ray = np.repeat(np.arange(len(lengths)), lengths)
-    lost_per_step = np.bincount(step_of_ray[~echo], minlength=len(lengths))
+    lost_per_step = np.bincount(step_of_ray[lost], minlength=len(lengths))
     rec.send_columns("world/robot/sonar/lost", indexes=s.index(), strict=True,
-                     columns=rr.Points3D.columns(positions=ends[~echo]).partition(lost_per_step))
+                     columns=rr.Points3D.columns(positions=ends[lost]).partition(lost_per_step))
     rec.log("world/robot/sonar/lost", rr.Points3D.from_fields(colors=[LOST_POINT_COLOR], radii=[0.03]),
             static=True)
 

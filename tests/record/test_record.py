@@ -19,7 +19,7 @@ import rerun as rr
 from bulletnav.core.interfaces import N_SECTORS, SECTOR_WIDTH
 from bulletnav.core.kinematics import TricycleParams, sonar_xy
 from bulletnav.record import EpisodeRecorder, recording_id
-from record_drive import drive, lab_world
+from record_drive import MAX_RANGE, drive, lab_world
 
 RERUN_CLI = Path(sys.executable).with_name("rerun")
 
@@ -162,10 +162,17 @@ def test_rays_and_lost_echoes(tricycle_file, tricycle_run):
     ents = read(tricycle_file)
     rays = column(ents["world/robot/sonar/rays"], "LineStrips3D:strips")
     lost = column(ents["world/robot/sonar/lost"], "Points3D:positions")
+    colors = column(ents["world/robot/sonar/rays"], "LineStrips3D:colors")
+    n_lost = 0
     for k, r in enumerate(tricycle_run):
         assert len(rays[k]) == len(r.rays.echo)
-        assert len(lost[k] or []) == int((~r.rays.echo).sum())
-    assert sum(int((~r.rays.echo).sum()) for r in tricycle_run) > 0
+        # lost = met an object (stopped short of the full range) but no echo came back
+        hit = np.linalg.norm(r.rays.ends - r.rays.origins, axis=1) < MAX_RANGE - 1e-6
+        want = r.rays.ends[hit & ~r.rays.echo]
+        assert np.allclose(np.array(lost[k] or np.zeros((0, 3))).reshape(-1, 3), want, atol=1e-5)
+        assert len(set(np.array(colors[k])[hit & ~r.rays.echo])) <= 1
+        n_lost += len(want)
+    assert n_lost > 0  # the smooth box and cylinder lose pings
 
 
 def test_net_bars_hold_the_activations(tricycle_file, tricycle_run):
