@@ -48,7 +48,7 @@ def urdf_problems(text: str) -> list[str]:
         return problems + ["no <link> elements"]
     for joint in joints:
         problems += _joint_problems(joint, set(links))
-    return problems + _tree_problems(links, joints)
+    return problems + _tree_problems(links, joints) + _number_problems(root)
 
 
 def _name_problems(kind: str, names: list[str | None]) -> list[str]:
@@ -125,3 +125,40 @@ def _cycle_problems(parent_of: dict[str, str]) -> list[str]:
             seen.add(link)
             link = parent_of[link]
     return []
+
+
+# (element path, attribute, how many numbers, must they be > 0)
+_NUMBERS = (
+    (".//origin", "xyz", 3, False), (".//origin", "rpy", 3, False), ("joint/axis", "xyz", 3, False),
+    (".//geometry/box", "size", 3, True), (".//geometry/cylinder", "radius", 1, True),
+    (".//geometry/cylinder", "length", 1, True), (".//geometry/sphere", "radius", 1, True),
+)
+_NONNEGATIVE = (("link/inertial/mass", ("value",)), ("link/inertial/inertia", ("ixx", "iyy", "izz")))
+
+
+def _floats(raw: str) -> list[float]:
+    try:
+        return [float(v) for v in raw.split()]
+    except ValueError:
+        return []
+
+
+def _number_problems(root: ET.Element) -> list[str]:
+    """Numbers PyBullet would take on trust: finite, the right count, sizes > 0, masses >= 0."""
+    problems = []
+    for path, attr, count, positive in _NUMBERS:
+        for el in root.findall(path):
+            raw = el.get(attr)
+            if raw is None:
+                continue
+            values = _floats(raw)
+            if len(values) != count or not all(math.isfinite(v) and (v > 0 or not positive) for v in values):
+                problems.append(f"<{el.tag} {attr}={raw!r}>: expected {count} finite number(s)"
+                                + (" > 0" if positive else ""))
+    for path, attrs in _NONNEGATIVE:
+        for el in root.findall(path):
+            for attr in attrs:
+                values = _floats(el.get(attr, "nan"))
+                if len(values) != 1 or not (math.isfinite(values[0]) and values[0] >= 0):
+                    problems.append(f"<{el.tag} {attr}={el.get(attr)!r}>: expected a finite number >= 0")
+    return problems
