@@ -18,7 +18,7 @@ from bulletnav.core.world import World
 
 SURFACE_COLOUR = {"corrugated": "#c9a26b", "smooth": "#8fb3d9"}  # cardboard brown, steel blue
 SURFACE_EDGE = {"corrugated": "#6b4f2a", "smooth": "#2f5f8f"}
-HEADING_TICK = 0.4  # [m] length of the start-heading tick
+HEADING_TICK = 0.45  # [m] length of the start-heading arrow
 
 
 def _objects(ax, world: World) -> None:
@@ -42,8 +42,10 @@ def _tasks(ax, world: World) -> None:
         ax.annotate("", xy=(gx, gy), xytext=(sx, sy), zorder=4,
                     arrowprops=dict(arrowstyle="-|>", color=col, lw=1.4, alpha=0.75,
                                     shrinkA=0, shrinkB=4, mutation_scale=14))
-        ax.plot([sx, sx + HEADING_TICK * math.cos(h)], [sy, sy + HEADING_TICK * math.sin(h)],
-                color="black", lw=2.2, solid_capstyle="round", zorder=5)
+        ax.annotate("", xy=(sx + HEADING_TICK * math.cos(h), sy + HEADING_TICK * math.sin(h)),
+                    xytext=(sx, sy), zorder=5,
+                    arrowprops=dict(arrowstyle="-|>", color="black", lw=1.8, shrinkA=0, shrinkB=0,
+                                    mutation_scale=10))
         ax.plot(sx, sy, "o", ms=7, mfc=col, mec="black", zorder=6)
         ax.plot(gx, gy, "*", ms=12, mfc=col, mec="black", zorder=6)
         # index beside the start, on the side away from the heading tick
@@ -57,7 +59,7 @@ def _legend(ax, world: World) -> None:
                      hatch="|||" if s == "corrugated" else None, label=s) for s in ("corrugated", "smooth")]
     if world.walls:
         handles.append(Patch(facecolor="#555555", label="wall (smooth)"))
-    handles += [Line2D([], [], marker="o", ls="", mfc="white", mec="black", label="start (tick: heading)"),
+    handles += [Line2D([], [], marker="o", ls="", mfc="white", mec="black", label="start (arrow: heading)"),
                 Line2D([], [], marker="*", ms=11, ls="", mfc="white", mec="black", label="goal")]
     ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=9, frameon=False)
 
@@ -82,7 +84,7 @@ def render_world(world: World, dpi: int = 110) -> bytes:
                      f"{len(world.tasks)} tasks", fontsize=11)
         fig.tight_layout()
         buf = io.BytesIO()
-        fig.savefig(buf, format="png")
+        fig.savefig(buf, format="png", bbox_inches="tight")
         return buf.getvalue()
     finally:
         plt.close(fig)
