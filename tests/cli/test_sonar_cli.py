@@ -1,0 +1,56 @@
+"""`bulletnav sonar study`: JSON contract, files, determinism, bad options."""
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from bulletnav.cli import main
+
+
+@pytest.fixture(scope="module")
+def study(tmp_path_factory):
+    out = tmp_path_factory.mktemp("study")
+    proc = subprocess.run([str(Path(sys.executable).parent / "bulletnav"), "sonar", "study", "--json", "--trials", "2",
+                           "--seed", "3", "--out", str(out)], capture_output=True, text=True, timeout=300)
+    return proc, out
+
+
+def test_study_json_has_the_contract_fields(study):
+    proc, out = study
+    assert proc.returncode == 0, proc.stderr
+    doc = json.loads(proc.stdout)
+    for name in ("box", "cylinder"):
+        assert set(doc["apparent_width_deg"][name]) == {"corrugated", "smooth"}
+        assert doc["true_width_deg"][name] > 0
+    loss = doc["echo_loss_vs_incidence"]
+    assert [row[0] for row in loss] == list(range(0, 81, 5))
+    assert all(0.0 <= v <= 1.0 for row in loss for v in row[1:])
+    assert set(doc["narrowest_free_gap_m"]) == {"corrugated", "smooth"}
+    assert doc["apparent_width_deg"]["box"]["corrugated"] > doc["apparent_width_deg"]["box"]["smooth"]
+    for name in ("sonar_width", "sonar_echo_loss", "sonar_gap"):
+        assert (out / f"{name}.csv").read_text().count("\n") > 2
+        assert (out / f"{name}.png").read_bytes()[:4] == b"\x89PNG"
+
+
+def test_same_seed_same_bytes(study, tmp_path, capfd):
+    proc, _ = study
+    assert main(["sonar", "study", "--json", "--trials", "2", "--seed", "3", "--out", str(tmp_path)]) == 0
+    assert capfd.readouterr().out == proc.stdout
+
+
+def test_bad_out_is_one_line_exit_2(tmp_path, capfd):
+    blocker = tmp_path / "file"
+    blocker.write_text("x")
+    assert main(["sonar", "study", "--out", str(blocker)]) == 2
+    err = capfd.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "--out" in err[0]
+    assert main(["sonar", "study", "--out", str(tmp_path / "no" / "such")]) == 2
+
+
+def test_bad_trials_is_one_line_exit_2(capfd):
+    with pytest.raises(SystemExit) as exc:
+        main(["sonar", "study", "--trials", "0"])
+    assert exc.value.code == 2
+    assert len(capfd.readouterr().err.strip().splitlines()) == 1
