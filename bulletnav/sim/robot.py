@@ -102,7 +102,8 @@ class BulletTricycle:
             change = max(-p.steer_rate * h, min(p.steer_rate * h, steer_cmd - self._steer_target))
             self._steer_target += change
             self._speed += max(-p.max_accel * h, min(p.max_accel * h, speed_cmd - self._speed))
-            self._set_steering(self._steer_target, change / h)
+            # PyBullet's servo ends the step at target + rate * h: give it the step's start
+            self._set_steering(self._steer_target - change, change / h)
             left, right = rear_wheel_speeds(self._encoders[2], self._speed, p)
             self._set_wheels(left, right)
             self.client.stepSimulation()

@@ -152,3 +152,17 @@ def test_same_commands_same_trajectory():
     a = straight_drive(0.4, 1.0, heading=0.3)
     b = straight_drive(0.4, 1.0, heading=0.3)
     assert a == b
+
+
+def test_steering_servo_follows_the_slew_limit_without_overshoot(floor):
+    robot = BulletTricycle(floor[0], floor[1])
+    robot.reset(Pose2(5.0, 5.0, 0.0))
+    worst, peak = 0.0, 0.0
+    for k in range(60):  # full left, then full right, at 1/30 s steps
+        target = P.max_steer if k < 25 else -P.max_steer
+        robot.apply(TricycleCommand(target, 0.3), 1 / 30)
+        state = robot.state()
+        worst = max(worst, abs(state["steer"] - state["steer_target"]))
+        peak = max(peak, abs(state["steer"]))
+    assert worst < math.radians(0.5)
+    assert peak < P.max_steer + math.radians(0.1)
