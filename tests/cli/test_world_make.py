@@ -5,7 +5,7 @@ import pytest
 
 from bulletnav.cli import main
 from bulletnav.cli.world_make import random_text
-from bulletnav.core.worldfile import parse_world, text_problems, world_problems
+from bulletnav.core.worldfile import parse_world, world_problems
 
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
 
@@ -24,11 +24,12 @@ def _one_error_line(err: str) -> str:
     return lines[0]
 
 
-def test_fifty_seeds_are_valid_worlds():
+def test_fifty_seeds_are_valid_worlds(tmp_path):
     for seed in range(50):
-        text = random_text(seed)
-        assert text_problems(text, f"seed-{seed}") == [], seed
-        world = parse_world(text, f"seed-{seed}")
+        path = tmp_path / f"seed-{seed}.toml"
+        path.write_text(random_text(seed), encoding="utf-8")
+        assert world_problems(path) == [], seed
+        world = parse_world(path.read_text(encoding="utf-8"), str(path))
         assert len(world.tasks) == 10 and world.boxes + world.cylinders
 
 
