@@ -14,7 +14,7 @@ evaluation excluded). SPEC section 2 keeps wall-clock times out of JSON
 unless asked, so it is None unless table1(..., timings=True); the paper's
 own figures are for a 486DX2 and are in "paper".
 
-quick=True stops at 1000 iterations (rows for 100 and 1000 only): BPSTOCH's
+quick=True stops at 100 iterations (rows for 100 only): BPSTOCH's
 4000 x 280 single-pattern updates take ~30 s here.
 """
 from __future__ import annotations
@@ -24,7 +24,7 @@ from bulletnav.nets.train import TrainConfig, train
 ALGOS = ("bpepoch", "bpstoch", "rprop")
 ITERATIONS = (100, 1000, 4000)
 SITUATIONS = 140  # generated situations; with their mirror images, the paper's 280 patterns
-QUICK_ITERATIONS = (100, 1000)
+QUICK_ITERATIONS = (100,)
 TITLE = "Table 1: 24-6-12 reactive net, 280 patterns: average / worst case % error by training method"
 
 # SPEC section 4: avg / worst % error after 100, 1000, 4000 iterations; s per iteration on a 486DX2.

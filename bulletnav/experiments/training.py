@@ -102,3 +102,17 @@ def recorded_argv(meta: dict, out: str | Path) -> list[str]:
     argv = list(meta["argv"])
     argv[argv.index("--out") + 1] = str(out)
     return argv
+
+
+def shipped_recipes() -> dict[str, "TrainRequest"]:
+    """How each shipped file in bulletnav/models/ is made (tools/make_models.py runs these):
+    RPROP for the defaults (the paper's choice), 4000 iterations as in Table 1
+    for the point-robot nets, 10000 for the tricycle net (section 6)."""
+    r = {"reactive": TrainRequest("reactive", "rprop", PAPER_EPOCHS["reactive"], hidden=6),
+         "context": TrainRequest("context", "rprop", PAPER_EPOCHS["context"], hidden=18),
+         "tricycle": TrainRequest("tricycle", "rprop", PAPER_EPOCHS["tricycle"], hidden=18),
+         "reactive-bpepoch": TrainRequest("reactive", "bpepoch", 4000, hidden=6),
+         "reactive-bpstoch": TrainRequest("reactive", "bpstoch", 4000, hidden=6),
+         "reactive-h2": TrainRequest("reactive", "rprop", 4000, hidden=2),
+         "reactive-h12": TrainRequest("reactive", "rprop", 4000, hidden=12)}
+    return r

@@ -1,0 +1,41 @@
+"""Shipped weights: every file loads for its navigator, records the command
+that made it, and the smallest one is retrained bit for bit from that command."""
+import shlex
+
+import numpy as np
+import pytest
+
+from bulletnav.cli import main
+from bulletnav.experiments.training import recorded_argv
+from bulletnav.nets.weights import SHIPPED, TENSORS, load_navigator_weights, load_weights, shipped_path
+
+
+@pytest.mark.parametrize("name", sorted(SHIPPED))
+def test_shipped_file_loads_and_records_its_command(name):
+    net = load_navigator_weights(name)
+    filename, kind = SHIPPED[name]
+    assert net.spec.kind == kind
+    meta = net.meta
+    assert meta["command"] == "bulletnav " + shlex.join(meta["argv"])
+    assert meta["argv"][-2:] == ["--out", f"bulletnav/models/{filename}"]
+    assert meta["argv"][meta["argv"].index("--hidden") + 1] == str(net.spec.hidden)
+    assert "--data" not in meta["argv"]  # made from the shipped generator
+    assert meta["final_errors"]["decision_agreement"] > 0.8
+
+
+def test_default_paths():
+    assert load_navigator_weights("reactive").spec.label() == "24-6-12"
+    assert load_navigator_weights("context").spec.label() == "36-18-12"
+    assert load_navigator_weights("tricycle").spec.label() == "36-18-7"
+    assert load_navigator_weights("reactive-h2").spec.label() == "24-2-12"
+
+
+def test_retraining_the_smallest_shipped_net_gives_identical_weights(tmp_path, capfd):
+    shipped = load_weights(shipped_path("reactive-h2"))
+    out = tmp_path / "again.safetensors"
+    assert main(recorded_argv(shipped.meta, out)) == 0
+    again = load_weights(out)
+    for name in TENSORS:
+        assert np.array_equal(getattr(again, name), getattr(shipped, name)), name
+    same = {k: v for k, v in shipped.meta.items() if k not in ("argv", "command")}
+    assert {k: v for k, v in again.meta.items() if k not in ("argv", "command")} == same

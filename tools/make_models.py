@@ -1,0 +1,31 @@
+"""Regenerate the shipped weights in bulletnav/models/ with `bulletnav train`.
+
+    .venv/bin/python tools/make_models.py [NAME ...]   (run from the checkout root)
+
+Each file records the exact command in its metadata; tests/nets/test_shipped.py
+retrains the smallest one and checks the weights are identical. Rerun this
+whenever the dataset generator (experiments/data.py, core/teachers*.py) or the
+training code changes what those commands produce.
+"""
+from __future__ import annotations
+
+import sys
+
+from bulletnav.cli import main
+from bulletnav.experiments.training import shipped_recipes
+from bulletnav.nets.weights import SHIPPED
+
+
+def make(names: list[str]) -> int:
+    recipes = shipped_recipes()
+    for name in names or list(SHIPPED):
+        argv = recipes[name].argv(f"bulletnav/models/{SHIPPED[name][0]}")
+        print("bulletnav", " ".join(argv), flush=True)
+        code = main(argv)
+        if code:
+            return code
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(make(sys.argv[1:]))
