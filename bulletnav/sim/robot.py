@@ -104,7 +104,8 @@ class BulletTricycle:
             self._speed += max(-p.max_accel * h, min(p.max_accel * h, speed_cmd - self._speed))
             # PyBullet's servo ends the step at target + rate * h: give it the step's start
             self._set_steering(self._steer_target - change, change / h)
-            left, right = rear_wheel_speeds(self._encoders[2], self._speed, p)
+            # the wheels follow the measured steering, plus half the slew this step will add
+            left, right = rear_wheel_speeds(self._encoders[2] + change / 2, self._speed, p)
             self._set_wheels(left, right)
             self.client.stepSimulation()
             self._update_odometry()

@@ -166,3 +166,19 @@ def test_steering_servo_follows_the_slew_limit_without_overshoot(floor):
         peak = max(peak, abs(state["steer"]))
     assert worst < math.radians(0.5)
     assert peak < P.max_steer + math.radians(0.1)
+
+
+def _slalom_drift(heading_deg: float) -> float:
+    client = connect()
+    robot = BulletTricycle(client, Scene(client, World("floor", (40.0, 40.0))))
+    robot.reset(Pose2(20.0, 20.0, math.radians(heading_deg)))
+    for k in range(84):  # 5 m, swinging +-30 deg every 2 s
+        robot.apply(TricycleCommand(math.radians(30) * (-1) ** (k // 10), 0.3), 0.2)
+    drift = robot.state()["drift"]
+    client.disconnect()
+    return drift
+
+
+def test_slalom_drift_does_not_depend_on_the_heading():
+    a, b = _slalom_drift(0.0), _slalom_drift(45.0)
+    assert 0.02 < a < 0.5 and abs(a - b) < 0.2 * max(a, b)
