@@ -79,11 +79,21 @@ def joint_infos(client, body: int) -> dict[str, JointInfo]:
 
 @dataclass(frozen=True)
 class SlipParams:
-    """Friction of wheels and floor, and the tyres' deflection (see module doc)."""
-    wheel_friction: float = 1.0  # [-] tyre Coulomb friction; times floor_friction = 0.8 rubber on vinyl
+    """Friction of wheels and floor, and the tyres' deflection (see module doc).
+
+    Bullet combines a contact's coefficients as: Coulomb mu = wheel * floor;
+    rolling = wheel.rolling * floor mu (the floor has none of its own);
+    spinning likewise. Defaults: rubber on a vinyl lab floor (mu 0.8), a
+    rolling-resistance coefficient of about 1.3 % of the 0.06 m radius, a
+    contact patch of about 1 cm, and a 2 mm static tyre deflection, which
+    makes the tyres roll 0.67 mm (1.1 %) short of their nominal radius.
+    Measured with these (bench/bench_robot.py, `bulletnav robot straight`):
+    drift 0.056 m after 5 m and 0.11 m after 10 m straight at 0.3 m/s.
+    """
+    wheel_friction: float = 1.0  # [-] tyre Coulomb friction
     floor_friction: float = 0.8  # [-] floor Coulomb friction (replaces scene.GROUND_FRICTION)
-    rolling_friction: float = 0.001  # [m] tyre rolling-resistance lever arm (~1.3 % of the radius)
-    spinning_friction: float = 0.005  # [m] torsional friction of a ~1 cm contact patch
+    rolling_friction: float = 0.001  # [m] tyre rolling-resistance lever arm
+    spinning_friction: float = 0.005  # [m] torsional friction of the contact patch
     tyre_deflection: float = 0.002  # [m] static deflection of the loaded rear tyres (~45 N each)
 
     def __post_init__(self) -> None:

@@ -182,3 +182,18 @@ def _slalom_drift(heading_deg: float) -> float:
 def test_slalom_drift_does_not_depend_on_the_heading():
     a, b = _slalom_drift(0.0), _slalom_drift(45.0)
     assert 0.02 < a < 0.5 and abs(a - b) < 0.2 * max(a, b)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("heading_deg", [0.0, 30.0, 60.0, 90.0, 135.0, 200.0])
+def test_full_size_calibration_at_many_headings(heading_deg):
+    """The issue's figures at the lab speed: 10 m straight, and circles of two laps."""
+    heading = math.radians(heading_deg)
+    drift = straight_drive(0.3, 10.0, heading=heading)["final_drift"]
+    assert 0.05 <= drift <= 1.0
+    for steer_deg in (15.0, 30.0, 45.0):
+        radius = P.wheelbase / math.tan(math.radians(steer_deg))
+        out = circle_drive(math.radians(steer_deg), 0.3, 4 * math.pi * radius / 0.3 + 2.0,
+                           SlipParams.off(), heading)
+        assert out["radius_measured"] == pytest.approx(radius, rel=0.05)
+        assert out["radius_spread"] < 0.02 * radius
