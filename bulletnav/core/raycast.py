@@ -114,18 +114,61 @@ def _misses(n: int) -> Hits2D:
 
 def nearest_points(shapes: Shapes2D, origin) -> tuple[np.ndarray, np.ndarray]:
     """Nearest point (K, 2) of every footprint (boxes, then cylinders) and its distance (K,) [m]."""
-    o = np.asarray(origin, float).reshape(1, 2)
-    lo, _ = _box_frames(shapes, o, np.zeros((1, 2)))
-    clamped = np.clip(lo[0], -shapes.box_half, shapes.box_half)
+    o = np.asarray(origin, float)[:2]
     c, s = np.cos(shapes.box_yaw), np.sin(shapes.box_yaw)
-    box_pts = shapes.box_center + np.stack([c * clamped[:, 0] - s * clamped[:, 1],
-                                            s * clamped[:, 0] + c * clamped[:, 1]], axis=-1)
-    rel = o - shapes.cyl_center
-    norm = np.linalg.norm(rel, axis=1)
+    rel = o - shapes.box_center
+    lx = np.clip(c * rel[:, 0] + s * rel[:, 1], -shapes.box_half[:, 0], shapes.box_half[:, 0])
+    ly = np.clip(c * rel[:, 1] - s * rel[:, 0], -shapes.box_half[:, 1], shapes.box_half[:, 1])
+    box_pts = shapes.box_center + np.column_stack([c * lx - s * ly, s * lx + c * ly])
+    crel = o - shapes.cyl_center
+    norm = np.sqrt(np.einsum("ck,ck->c", crel, crel))
     scale = np.minimum(shapes.cyl_radius / np.maximum(norm, _TINY), 1.0)
-    cyl_pts = shapes.cyl_center + rel * scale[:, None]
-    pts = np.concatenate([box_pts.reshape(-1, 2), cyl_pts.reshape(-1, 2)])
-    return pts, np.linalg.norm(pts - o, axis=1)
+    pts = np.concatenate([box_pts, shapes.cyl_center + crel * scale[:, None]])
+    d = pts - o
+    return pts, np.sqrt(np.einsum("ck,ck->c", d, d))
+
+
+def _box_spans(shapes: Shapes2D, o: np.ndarray, u: np.ndarray, faces: bool = False):
+    """Entry and exit distances (N, B) of unit rays u (N, 2) from ONE origin o (2,).
+
+    With faces, also the entry face's outward normal in each box's frame: by
+    the box's x axis (N, B) bool, else its y axis, with sign (N, B) each."""
+    c, s = np.cos(shapes.box_yaw), np.sin(shapes.box_yaw)
+    rx, ry = o[0] - shapes.box_center[:, 0], o[1] - shapes.box_center[:, 1]
+    lox, loy = c * rx + s * ry, c * ry - s * rx
+    ux, uy = u[:, :1], u[:, 1:]
+    ldx, ldy = ux * c + uy * s, uy * c - ux * s
+    ldx[ldx == 0.0] = _TINY
+    ldy[ldy == 0.0] = _TINY
+    hx, hy = shapes.box_half[:, 0], shapes.box_half[:, 1]
+    ax, bx = (-hx - lox) / ldx, (hx - lox) / ldx
+    ay, by = (-hy - loy) / ldy, (hy - loy) / ldy
+    near_x, near_y = np.minimum(ax, bx), np.minimum(ay, by)
+    spans = (np.maximum(near_x, near_y), np.minimum(np.maximum(ax, bx), np.maximum(ay, by)))
+    if not faces:
+        return spans
+    return spans + (near_x >= near_y, -np.sign(ldx), -np.sign(ldy))
+
+
+def _cylinder_spans(shapes: Shapes2D, o: np.ndarray, u: np.ndarray):
+    """Entry and exit distances (N, C) of unit rays from one origin (inf, -inf on a miss)."""
+    rx, ry = o[0] - shapes.cyl_center[:, 0], o[1] - shapes.cyl_center[:, 1]
+    b = u[:, :1] * rx + u[:, 1:] * ry
+    disc = b * b - (rx * rx + ry * ry - shapes.cyl_radius ** 2)
+    root = np.sqrt(np.maximum(disc, 0.0))
+    return np.where(disc >= 0.0, -b - root, np.inf), np.where(disc >= 0.0, -b + root, -np.inf)
+
+
+def first_distances(shapes: Shapes2D, origin, dirs) -> np.ndarray:
+    """Distance (N,) [m] to the first footprint along unit rays from one origin (2,); inf on a miss.
+
+    The lean single-origin path of cast_2d (no normals or indices), for the sector minima."""
+    o, u = np.asarray(origin, float)[:2], np.asarray(dirs, float)
+    tn, tf = _box_spans(shapes, o, u)
+    boxes = np.where((tn <= tf) & (tf >= 0.0), np.maximum(tn, 0.0), np.inf).min(axis=1, initial=np.inf)
+    cn, cf = _cylinder_spans(shapes, o, u)
+    cyls = np.where(cf >= 0.0, np.maximum(cn, 0.0), np.inf).min(axis=1, initial=np.inf)
+    return np.minimum(boxes, cyls)
 
 
 def sector_of(angles, ref_angle: float) -> np.ndarray:
@@ -143,7 +186,7 @@ def sector_min_ranges(shapes: Shapes2D, origin, ref_angle: float, max_range: flo
     """
     o = np.asarray(origin, float)[:2]
     edges = ref_angle + np.arange(N_SECTORS) * SECTOR_WIDTH
-    edge_d = cast_2d(shapes, o, np.column_stack([np.cos(edges), np.sin(edges)])).distance
+    edge_d = first_distances(shapes, o, np.column_stack([np.cos(edges), np.sin(edges)]))
     ranges = np.minimum(edge_d, np.roll(edge_d, -1))  # sector k is bounded by edges k and k+1
     pts, dist = nearest_points(shapes, o)
     if len(dist):

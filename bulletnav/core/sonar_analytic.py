@@ -10,7 +10,7 @@ from __future__ import annotations
 import numpy as np
 
 from bulletnav.core.geometry import Shapes2D
-from bulletnav.core.raycast import sector_min_ranges, taller_than
+from bulletnav.core.raycast import _box_spans, _cylinder_spans, sector_min_ranges, taller_than
 from bulletnav.core.sonar_echo import reduce_hits
 from bulletnav.core.sonar_model import MODES, RayHits, SonarConfig, SonarScan, layout_rays
 
@@ -94,6 +94,68 @@ def cast_upright(shapes: Shapes2D, origins: np.ndarray, dirs: np.ndarray, max_ra
     return RayHits(hit, np.where(hit, dist, np.inf), normal, smooth)
 
 
+def _z_spans(z0: float, tan_e: np.ndarray, height: np.ndarray):
+    """Horizontal distances (E, K) between which a ray of slope tan_e (E,) is within [0, height] (K,)."""
+    t = np.where(tan_e == 0.0, _TINY, tan_e)[:, None]
+    a, b = (0.0 - z0) / t, (height[None] - z0) / t
+    return np.minimum(a, b), np.maximum(a, b)
+
+
+def cast_upright_one_origin(shapes: Shapes2D, origin, u: np.ndarray, elevation: np.ndarray,
+                            max_range: float) -> RayHits:
+    """cast_upright for rays from ONE origin (3,): level directions u (A, 2) x elevations (E,),
+    ray (a, e) at flat index a * E + e. The footprints are cast once per direction."""
+    o = np.asarray(origin, float)
+    cos_e, tan_e = np.cos(elevation), np.tan(elevation)
+    nb, n_a = shapes.n_boxes, len(u)
+    if nb + shapes.n_cylinders == 0:
+        return _floor_only(o, cos_e, tan_e, n_a, max_range)
+    tn, tf, by_x, sx, sy = _box_spans(shapes, o[:2], u, faces=True)
+    cn, cf = _cylinder_spans(shapes, o[:2], u)
+    s_in = np.concatenate([np.where(tn <= tf, tn, np.inf), cn], 1)  # (A, K) level entry
+    s_out = np.concatenate([tf, cf], 1)
+    z_lo, z_hi = _z_spans(o[2], tan_e, np.concatenate([shapes.box_height, shapes.cyl_height]))
+    enter = np.maximum(s_in[:, None, :], z_lo[None])
+    horiz = np.where((enter <= np.minimum(s_out[:, None, :], z_hi[None])) & (enter >= 0.0), enter, np.inf)
+    k = np.argmin(horiz, axis=2)  # (A, E)
+    rows = np.arange(n_a)[:, None]
+    s_hit = horiz[rows, np.arange(len(elevation))[None, :], k]
+    floor = np.where(tan_e < 0.0, -o[2] / np.where(tan_e < 0.0, tan_e, -1.0), np.inf)[None, :]
+    on_floor = floor < s_hit
+    s_hit = np.minimum(s_hit, floor)
+    dist = s_hit / cos_e[None, :]
+    hit = dist <= max_range
+    s_side = s_in[rows, k]
+    nx, ny = np.zeros(k.shape), np.zeros(k.shape)
+    if nb:
+        kb = np.minimum(k, nb - 1)
+        fx, c, s = by_x[rows, kb], np.cos(shapes.box_yaw)[kb], np.sin(shapes.box_yaw)[kb]
+        lx, ly = np.where(fx, sx[rows, kb], 0.0), np.where(fx, 0.0, sy[rows, kb])
+        nx, ny = c * lx - s * ly, s * lx + c * ly
+    if shapes.n_cylinders:
+        kc, is_cyl = np.clip(k - nb, 0, None), k >= nb
+        reach = np.where(np.isfinite(s_side), s_side, 0.0)
+        px, py = o[0] + reach * u[:, :1], o[1] + reach * u[:, 1:]
+        r = shapes.cyl_radius[kc]
+        nx = np.where(is_cyl, (px - shapes.cyl_center[kc, 0]) / r, nx)
+        ny = np.where(is_cyl, (py - shapes.cyl_center[kc, 1]) / r, ny)
+    side = (s_side >= s_hit - 1e-12) & ~on_floor
+    nz = np.where(side, 0.0, np.where(on_floor, 1.0, -np.sign(tan_e)[None, :]))
+    normal = np.stack([np.where(side, nx, 0.0), np.where(side, ny, 0.0), nz], axis=-1)
+    smooth = np.concatenate([shapes.box_smooth, shapes.cyl_smooth])[k] | on_floor
+    flat = dist.size
+    return RayHits(hit.reshape(flat), np.where(hit, dist, np.inf).reshape(flat),
+                   np.where(hit[..., None], normal, 0.0).reshape(flat, 3), (smooth & hit).reshape(flat))
+
+
+def _floor_only(o, cos_e, tan_e, n_a, max_range) -> RayHits:
+    floor = np.where(tan_e < 0.0, -o[2] / np.where(tan_e < 0.0, tan_e, -1.0), np.inf) / cos_e
+    dist = np.broadcast_to(floor, (n_a, len(tan_e))).reshape(-1)
+    hit = dist <= max_range
+    normal = np.where(hit[:, None], np.array([0.0, 0.0, 1.0]), 0.0)
+    return RayHits(hit, np.where(hit, dist, np.inf), normal, hit.copy())
+
+
 class AnalyticSonar:
     """The sonar without PyBullet: same scan() as sim.sonar.BulletSonar.
 
@@ -115,10 +177,20 @@ class AnalyticSonar:
             return SonarScan(sector_min_ranges(visible, position_xyz[:2], ref_angle, self.config.max_range),
                              None)
         layout = layout_rays(self.config, position_xyz, ref_angle, self.mode)
-        hits = cast_upright(self.shapes, layout.origins, layout.dirs, self.config.max_range)
+        hits = self._cast(layout, position_xyz)
         scan = reduce_hits(self.config, layout, hits, self.rng)
         if self.mode == "ideal" and np.shape(position_xyz) == (3,):
             visible = taller_than(self.shapes, float(position_xyz[2]))
             exact = sector_min_ranges(visible, position_xyz[:2], ref_angle, self.config.max_range)
             return SonarScan(exact, scan.rays)  # the rays for pictures, the exact minima as ranges
-        return scan
+        return scan if with_rays else SonarScan(scan.ranges, None)
+
+    def _cast(self, layout, position_xyz):
+        """One origin: cast each level direction once for all elevations; else ray by ray."""
+        if np.shape(position_xyz) != (3,) or self.mode != "realistic":
+            return cast_upright(self.shapes, layout.origins, layout.dirs, self.config.max_range)
+        n_e = self.config.rays_v
+        level = layout.dirs[::n_e, :2]
+        level = level / np.linalg.norm(level, axis=1, keepdims=True)
+        elevation = np.arcsin(np.clip(layout.dirs[:n_e, 2], -1.0, 1.0))
+        return cast_upright_one_origin(self.shapes, position_xyz, level, elevation, self.config.max_range)

@@ -21,24 +21,29 @@ def incidence(dirs: np.ndarray, normals: np.ndarray) -> np.ndarray:
 
 def axis_incidence(layout: RayLayout, normals: np.ndarray) -> np.ndarray:
     """Angle (N,) [rad] between each ray's ping axis (level) and the reversed normal it hit."""
-    axis = np.column_stack([np.cos(layout.axis), np.sin(layout.axis), np.zeros(len(layout.axis))])
-    return incidence(axis, normals)
+    return np.arccos(np.clip(_axis_cosine(layout, normals), -1.0, 1.0))
+
+
+def _axis_cosine(layout: RayLayout, normals: np.ndarray) -> np.ndarray:
+    return -(np.cos(layout.axis) * normals[:, 0] + np.sin(layout.axis) * normals[:, 1])
 
 
 def ray_echoes(config: SonarConfig, layout: RayLayout, hits: RayHits, rng: np.random.Generator) -> np.ndarray:
-    """Which rays return an echo (N,) bool, by surface rule and blanking."""
+    """Which rays return an echo (N,) bool, by surface rule and blanking.
+
+    Angles are compared through their cosines (cos falls as the angle grows)."""
     u = rng.random(len(layout.dirs))  # always drawn: the stream does not depend on the scene
     if layout.mode == "ideal":
         return hits.hit.copy()
-    inc = incidence(layout.dirs, hits.normal)
-    smooth = inc <= config.smooth_critical_angle + _EPS
+    cos_inc = -np.einsum("nk,nk->n", layout.dirs, hits.normal)
+    cos_crit = np.cos(config.smooth_critical_angle + _EPS)
+    smooth = cos_inc >= cos_crit
     if config.specular_receive:
-        smooth &= axis_incidence(layout, hits.normal) <= config.smooth_critical_angle + _EPS
-    with np.errstate(invalid="ignore"):
-        p = np.where(inc <= config.corrugated_max_incidence + _EPS,
-                     np.cos(np.minimum(inc, np.pi / 2)) ** config.corrugated_exponent, 0.0)
-    corrugated = u < p
-    echo = hits.hit & np.where(hits.smooth, smooth, corrugated)
+        smooth &= _axis_cosine(layout, hits.normal) >= cos_crit
+    cos_c = np.maximum(cos_inc, 0.0)
+    p = np.where(cos_inc >= np.cos(config.corrugated_max_incidence + _EPS),
+                 cos_c ** config.corrugated_exponent if config.corrugated_exponent != 1.0 else cos_c, 0.0)
+    echo = hits.hit & np.where(hits.smooth, smooth, u < p)
     return echo & (hits.distance >= config.min_range)
 
 

@@ -30,6 +30,7 @@ include both edges of every sector.
 """
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 from typing import NamedTuple
@@ -131,6 +132,23 @@ def _positions(position, sector_of_ray: np.ndarray) -> np.ndarray:
     return pos[sector_of_ray]
 
 
+@functools.lru_cache(maxsize=16)
+def _cone(config: SonarConfig):
+    """Per ray of a realistic scan: azimuth offset from its ping axis, ping index, the
+    axis relative to ref_angle, and elevation [rad] (read-only arrays, cached per config)."""
+    m = config.pings_per_sector
+    axes = (np.arange(N_SECTORS * m) + 0.5) * (SECTOR_WIDTH / m)
+    du = np.linspace(-1.0, 1.0, config.rays_h) * config.half_angle if config.rays_h > 1 else np.zeros(1)
+    dv = np.linspace(-1.0, 1.0, config.rays_v) * config.vertical_half_angle if config.rays_v > 1 \
+        else np.zeros(1)
+    uu, vv = (g.ravel() for g in np.meshgrid(du, dv, indexing="ij"))
+    ping = np.repeat(np.arange(len(axes)), len(uu))
+    out = (np.tile(uu, len(axes)), ping, axes[ping], np.tile(vv, len(axes)))
+    for a in out:
+        a.flags.writeable = False
+    return out
+
+
 def layout_rays(config: SonarConfig, position, ref_angle: float, mode: str = "realistic") -> RayLayout:
     """Rays of one scan from `position` (3,) [m] (or one per sector, (24, 3)), ref_angle [rad]."""
     if mode not in MODES:
@@ -141,17 +159,9 @@ def layout_rays(config: SonarConfig, position, ref_angle: float, mode: str = "re
         ping, elevation, axis = np.arange(N_SECTORS * n), np.zeros(N_SECTORS * n), azimuth
         sector = ping // n
     else:
-        m = config.pings_per_sector
-        axes = ref_angle + (np.arange(N_SECTORS * m) + 0.5) * (SECTOR_WIDTH / m)
-        du = np.linspace(-1.0, 1.0, config.rays_h) * config.half_angle if config.rays_h > 1 else np.zeros(1)
-        dv = np.linspace(-1.0, 1.0, config.rays_v) * config.vertical_half_angle if config.rays_v > 1 \
-            else np.zeros(1)
-        uu, vv = (g.ravel() for g in np.meshgrid(du, dv, indexing="ij"))
-        per = len(uu)
-        ping = np.repeat(np.arange(len(axes)), per)
-        axis = axes[ping]
-        azimuth, elevation = axis + np.tile(uu, len(axes)), np.tile(vv, len(axes))
-        sector = ping // m
+        offsets, ping, axis0, elevation = _cone(config)
+        axis = ref_angle + axis0
+        azimuth, sector = axis + offsets, ping // config.pings_per_sector
     dirs = _directions(azimuth, elevation)
     origins = _positions(position, sector)
     return RayLayout(origins, dirs, origins + config.max_range * dirs, ping, sector, axis, mode)

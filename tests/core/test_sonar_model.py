@@ -99,3 +99,35 @@ def test_ideal_fan_takes_sector_minimum_including_upper_edge():
     hits = RayHits(np.ones(96, bool), dist, np.tile([-1.0, 0, 0], (96, 1)), np.zeros(96, bool))
     r = reduce_hits(cfg, lay, hits, np.random.default_rng(0)).ranges
     assert r[0] == 1.0 and r[1] == 1.0 and r[2] == 2.0
+
+
+def _scene(rng):
+    from bulletnav.core.geometry import Shapes2D
+    from bulletnav.core.world import Box, Cylinder, World
+    boxes = tuple(Box(tuple(rng.uniform(0, 6, 2)), (*rng.uniform(0.1, 1.0, 2), rng.choice([0.2, 0.5])),
+                      rng.uniform(-3, 3), rng.choice(["smooth", "corrugated"])) for _ in range(6))
+    cyls = tuple(Cylinder(tuple(rng.uniform(0, 6, 2)), rng.uniform(0.05, 0.4), rng.choice([0.2, 0.6]))
+                 for _ in range(4))
+    return Shapes2D.from_world(World("t", (6.0, 6.0), boxes, cyls, walls=True))
+
+
+def test_one_origin_cast_equals_ray_by_ray_cast():
+    from bulletnav.core.geometry import clearance
+    from bulletnav.core.sonar_analytic import AnalyticSonar, cast_upright
+    rng = np.random.default_rng(4)
+    cfg = SonarConfig()
+    n = 0
+    for _ in range(20):
+        shapes = _scene(rng)
+        xy = rng.uniform(0.2, 5.8, 2)
+        if clearance(shapes, xy[None])[0] < 0.05:
+            continue
+        pos = np.array([*xy, 0.4])
+        lay = layout_rays(cfg, pos, 0.7)
+        sonar = AnalyticSonar(shapes, cfg, np.random.default_rng(0))
+        fast, slow = sonar._cast(lay, pos), cast_upright(shapes, lay.origins, lay.dirs, cfg.max_range)
+        assert np.array_equal(fast.hit, slow.hit) and np.array_equal(fast.smooth, slow.smooth)
+        assert np.allclose(fast.distance[fast.hit], slow.distance[slow.hit], atol=1e-9)
+        assert np.mean(np.all(np.abs(fast.normal - slow.normal) < 1e-6, axis=1)) > 0.995  # edge rays
+        n += 1
+    assert n >= 10
