@@ -131,6 +131,12 @@ def add_json(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--json", action="store_true", help="one JSON document on stdout")
 
 
+def add_scheduler(parser: argparse.ArgumentParser) -> None:
+    """--scheduler ADDRESS: run the campaign on a dask.distributed cluster (optional extra)."""
+    parser.add_argument("--scheduler", metavar="ADDRESS", default=None,
+                        help="dask.distributed scheduler to run on (default: a local process pool)")
+
+
 def add_seed(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--seed", type=nonneg_int, default=0, help="random seed (default 0)")
 

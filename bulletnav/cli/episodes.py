@@ -16,8 +16,8 @@ import os
 import sys
 from pathlib import Path
 
-from bulletnav.cli.common import (EXIT_FAILURE, EXIT_OK, add_json, add_seed, emit_json, nonneg_int,
-                                  positive_float, positive_int, writable_path)
+from bulletnav.cli.common import (EXIT_FAILURE, EXIT_OK, add_json, add_scheduler, add_seed, emit_json,
+                                  nonneg_int, positive_float, positive_int, writable_path)
 from bulletnav.errors import UserError
 
 NAV_CHOICES = {
@@ -64,6 +64,7 @@ def register(sub) -> None:
     _add_campaign_options(ev)
     ev.add_argument("--results", metavar="FILE", default=None,
                     help="results file (JSON lines); an interrupted eval resumes from it")
+    add_scheduler(ev)
     add_json(ev)
     ev.set_defaults(func=_eval)
 
@@ -169,7 +170,8 @@ def _campaign(args, worlds, opts, results, desc):
     record_dir = output_dir(args.record_dir, "--record-dir") if args.record_dir else None
     jobs = jobs_for(worlds, opts, record_dir)
     runs = run_campaign(jobs, workers=args.workers, results=results,
-                        progress=not args.no_progress, desc=desc)
+                        progress=not args.no_progress, desc=desc,
+                        scheduler=getattr(args, "scheduler", None))
     if record_dir:
         runs = write_overview(record_dir / "campaign.rrd", worlds, runs)
         _say(f"recordings: {record_dir}/ (campaign overview: {record_dir}/campaign.rrd)", True)

@@ -221,18 +221,24 @@ def _progress(total: int, done: int, enabled: bool, desc: str):
 
 def run_campaign(jobs: Sequence[Job], workers: int | None = None,
                  results: str | Path | None = None, progress: bool = True,
-                 desc: str = "episodes", fn: Callable[[Job], dict] = run_job) -> list[dict]:
-    """Run every job (skipping those finished in `results`); rows in job order."""
+                 desc: str = "episodes", fn: Callable[[Job], dict] = run_job,
+                 scheduler: str | None = None) -> list[dict]:
+    """Run every job (skipping those finished in `results`); rows in job order.
+    `scheduler`: a dask.distributed address to run on instead of the local pool."""
     keys = [job.key for job in jobs]
     if len(set(keys)) != len(keys):
         raise ValueError("campaign jobs must be distinct (same world, task and options twice)")
     done = load_results(results)
     rows = {k: done[k] for k in keys if k in done}
     todo = [job for job in jobs if job.key not in rows]
+    execute = _execute
+    if scheduler:  # connect before the results file is touched (dask_backend.py)
+        from bulletnav.experiments.dask_backend import connect
+        execute = connect(scheduler)
     journal = _Journal(results)
     bar = _progress(len(jobs), len(rows), progress, desc)
     try:
-        for job, row in _execute(todo, max(1, workers or os.cpu_count() or 1), fn):
+        for job, row in execute(todo, max(1, workers or os.cpu_count() or 1), fn):
             rows[job.key] = {**row, "key": job.key}
             journal.append(rows[job.key])
             bar.update()

@@ -105,13 +105,15 @@ def row_jobs(spec: RowSpec, worlds: list[World], seed: int, quick: bool) -> list
 
 
 def run_tables(tables: list[str], seed: int = 0, quick: bool = False, workers: int | None = None,
-               results: str | Path | None = None, progress: bool = True) -> dict[str, dict]:
+               results: str | Path | None = None, progress: bool = True,
+               scheduler: str | None = None) -> dict[str, dict]:
     """Tables 2-5 (those asked for) as {"N": {"rows": [...], "paper": [...]}}."""
     sets = {name: world_set(name, seed, quick)
             for name in sorted({s.worlds for t in tables for s in ROWS[t]})}
     per_row = {(t, s.label): row_jobs(s, sets[s.worlds], seed, quick) for t in tables for s in ROWS[t]}
     unique = list({j.key: j for jobs in per_row.values() for j in jobs}.values())
-    runs = dict(zip([j.key for j in unique], run_campaign(unique, workers, results, progress, "paper")))
+    runs = dict(zip([j.key for j in unique], run_campaign(unique, workers, results, progress, "paper",
+                                                           scheduler=scheduler)))
     out = {}
     for t in tables:
         rows = [{**aggregate([runs[j.key] for j in per_row[(t, s.label)]]), "label": s.label,

@@ -1,0 +1,73 @@
+"""Campaigns on a dask.distributed cluster: `eval|paper|study ... --scheduler ADDRESS`.
+
+An optional extra beside the default local process pool (campaign._execute).
+The same seeded jobs are submitted (one dask task per job, the same `fn`), so
+every row is the one the local pool gives: a job's random streams come from
+episode_seed(seed, world, task), never from where or when it runs, and
+run_campaign puts rows back in job order whatever order they finish in.
+
+Faults: a job that raises already comes back from run_job as an error row. A
+job whose worker process dies is re-run by dask on another worker up to
+`distributed.scheduler.allowed-failures` times (a worker that died of
+something else does not cost a run); when dask gives up (KilledWorker) the
+job becomes the same error row the local pool writes, "worker process died",
+and the other jobs go on. `--workers` does not apply: the cluster has the
+workers it has.
+
+dask is imported only here and only when --scheduler is given, so the package
+works without it; a missing dask or an unreachable scheduler is a one-line
+UserError naming --scheduler (exit 2) raised before any results are written.
+"""
+from __future__ import annotations
+
+from typing import Callable, Iterator, Sequence
+
+from bulletnav.errors import UserError
+from bulletnav.experiments.campaign import Job, error_row
+
+CONNECT_TIMEOUT = 10.0  # [s] how long to wait for the scheduler before giving up
+
+
+def connect(address: str, timeout: float | None = None) -> "DaskExecutor":
+    """A client on the scheduler at ADDRESS (e.g. tcp://10.0.0.5:8786), or a UserError."""
+    try:
+        from distributed import Client
+    except ImportError:
+        raise UserError(f"--scheduler {address}: dask.distributed is not installed "
+                        "(pip install 'dask[distributed]')") from None
+    try:
+        client = Client(address, timeout=timeout or CONNECT_TIMEOUT, set_as_default=False)
+    except (OSError, TimeoutError, ValueError, TypeError) as err:
+        raise UserError(f"--scheduler {address}: cannot connect to the dask scheduler "
+                        f"({type(err).__name__}: {err})") from None
+    return DaskExecutor(client)
+
+
+class DaskExecutor:
+    """Runs a campaign's jobs on the cluster; campaign.run_campaign calls it like _execute."""
+
+    def __init__(self, client) -> None:
+        self.client = client
+
+    def __call__(self, jobs: Sequence[Job], workers: int, fn: Callable[[Job], dict],
+                 ) -> Iterator[tuple[Job, dict]]:
+        """Yield (job, row) as jobs finish; the client is closed at the end."""
+        from distributed import as_completed
+        try:
+            futures = self.client.map(fn, list(jobs), pure=False)  # pure=False: never cached
+            owner = {fut.key: job for fut, job in zip(futures, jobs)}
+            for fut in as_completed(futures, loop=self.client.loop):
+                yield owner[fut.key], _row(fut, owner[fut.key])
+        finally:
+            self.client.close()
+
+
+def _row(fut, job: Job) -> dict:
+    """The job's row; a lost worker or a failure outside run_job becomes an error row."""
+    from distributed import KilledWorker
+    try:
+        return fut.result()
+    except KilledWorker:
+        return error_row(job, "worker process died")
+    except Exception as err:  # e.g. a job the worker could not unpickle
+        return error_row(job, f"{type(err).__name__}: {err}")

@@ -1,0 +1,76 @@
+"""--scheduler ADDRESS: the campaign on a dask.distributed LocalCluster (loopback) gives
+exactly the rows of the local process pool; a missing dask or an unreachable scheduler
+is one line and exit 2, with no results file written."""
+import json
+import sys
+
+import pytest
+
+from bulletnav.core.world import Box, Task, World
+from bulletnav.experiments import dask_backend
+from bulletnav.experiments.campaign import jobs_for, run_campaign
+from bulletnav.experiments.options import EpisodeOptions
+
+from conftest import POINT_TEACHER, cli, one_error_line
+
+distributed = pytest.importorskip("distributed")
+
+TRIO = World("trio", (4.0, 3.0), boxes=(Box((2.0, 1.5), (0.4, 0.8, 0.6)),),
+             tasks=(Task((0.5, 1.5, 0.0), (3.5, 1.6)), Task((0.5, 0.6, 0.0), (3.5, 2.4)),
+                    Task((0.6, 2.5, 0.0), (3.4, 0.5))))
+
+
+@pytest.fixture(scope="module")
+def scheduler():
+    """One light in-process worker thread on 127.0.0.1 over TCP, no dashboard."""
+    cluster = distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=False,
+                                       dashboard_address=None, protocol="tcp", host="127.0.0.1")
+    yield cluster.scheduler_address
+    cluster.close()
+
+
+def test_dask_rows_equal_the_local_pool(scheduler):
+    jobs = jobs_for([TRIO], EpisodeOptions(navigator="context", robot="point", sonar="realistic",
+                                           seed=3, max_steps=40))
+    local = run_campaign(jobs, workers=2, progress=False)
+    remote = run_campaign(jobs, progress=False, scheduler=scheduler)
+    assert [r["task"] for r in remote] == [0, 1, 2]
+    assert all(r["outcome"] != "error" for r in remote), remote
+    assert json.dumps(remote, sort_keys=True) == json.dumps(local, sort_keys=True)
+
+
+def test_eval_scheduler_json_and_resume_match_local(scheduler, world, tmp_path, capfd):
+    args = ["eval", world, *POINT_TEACHER, "--seed", "5", "--no-progress", "--json"]
+    assert cli(args + ["--workers", "1"]) == 0
+    local = capfd.readouterr().out
+    results = tmp_path / "r.jsonl"
+    assert cli(args + ["--scheduler", scheduler, "--results", results]) == 0
+    remote = capfd.readouterr().out
+    assert remote == local and json.loads(remote)["runs"] == 2
+    lines = results.read_text().splitlines()
+    results.write_text(lines[0] + "\n")  # as if interrupted after the first run
+    assert cli(args + ["--scheduler", scheduler, "--results", results]) == 0
+    assert capfd.readouterr().out == local
+    assert results.read_text().splitlines() == lines
+
+
+def test_missing_dask_is_one_line_exit_2(world, tmp_path, monkeypatch, capfd):
+    monkeypatch.setitem(sys.modules, "distributed", None)  # import distributed -> ImportError
+    results = tmp_path / "r.jsonl"
+    code = cli(["eval", world, *POINT_TEACHER, "--scheduler", "tcp://127.0.0.1:9",
+                "--results", results, "--no-progress", "--json"])
+    out, err = capfd.readouterr()
+    assert code == 2 and out == ""
+    assert "--scheduler" in one_error_line(err) and "not installed" in err
+    assert not results.exists()
+
+
+def test_unreachable_scheduler_is_one_line_exit_2(world, tmp_path, monkeypatch, capfd):
+    monkeypatch.setattr(dask_backend, "CONNECT_TIMEOUT", 1.0)
+    results = tmp_path / "r.jsonl"
+    code = cli(["paper", "--table", "2", "--quick", "--scheduler", "tcp://127.0.0.1:9",
+                "--results", results, "--no-progress", "--json"])
+    out, err = capfd.readouterr()
+    assert code == 2 and out == ""
+    assert "--scheduler tcp://127.0.0.1:9" in one_error_line(err)
+    assert not results.exists()
