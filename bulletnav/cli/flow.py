@@ -1,0 +1,75 @@
+"""`bulletnav flow WORLD --goal X Y --out flow.png`: lines of motion (the paper's Fig. 6).
+
+The point robot's direction of motion under a navigator on a grid over the
+world (ideal sonar), drawn as a quiver over the world, trap cells marked
+(definitions: bulletnav/experiments/flow.py). Exit 0 when the picture is
+written (traps are a finding of the picture, not a fault); 2 on bad input.
+JSON: {"world", "navigator", "goal", "start", "spacing", "cells",
+"facing_cells", "trap_cells", "trap_regions", "grid", "trap_angle_deg", "out"}.
+"""
+from __future__ import annotations
+
+import math
+import sys
+
+from bulletnav.cli.common import EXIT_OK, add_json, atomic_write_bytes, emit_json, finite_float, positive_float, writable_path
+from bulletnav.errors import UserError
+
+NAVIGATORS = ("reactive", "context", "teacher", "goal", "potential", "vfh")
+
+
+def register(sub) -> None:
+    p = sub.add_parser("flow", help="lines of motion of a navigator over a world (paper Fig. 6)")
+    p.add_argument("world", metavar="WORLD", help="world file or shipped world name")
+    p.add_argument("--goal", nargs=2, type=finite_float, metavar=("X", "Y"), required=True,
+                   help="goal position [m]")
+    p.add_argument("--start", nargs=2, type=finite_float, metavar=("X", "Y"), default=None,
+                   help="where the robot comes from (heading at each cell); default task 0's start")
+    p.add_argument("--navigator", choices=NAVIGATORS, default="reactive", help="default reactive")
+    p.add_argument("--robot", choices=("point",), default="point",
+                   help="the flow is drawn for the omnidirectional point robot (default point)")
+    p.add_argument("--model", metavar="FILE", default="", help="weights for a net navigator")
+    p.add_argument("--spacing", type=positive_float, default=0.2, metavar="M",
+                   help="grid spacing [m] (default 0.2)")
+    p.add_argument("--out", metavar="FILE.png", required=True, help="picture to write")
+    add_json(p)
+    p.set_defaults(func=_flow)
+
+
+def _inside(world, xy, option: str) -> None:
+    from bulletnav.core.geometry import Shapes2D, clearance
+    import numpy as np
+    if not (0 <= xy[0] <= world.arena[0] and 0 <= xy[1] <= world.arena[1]):
+        raise UserError(f"{option} {xy[0]:g} {xy[1]:g}: outside the arena of {world.name} "
+                        f"(0..{world.arena[0]:g} x 0..{world.arena[1]:g} m)")
+    if clearance(Shapes2D.from_world(world), np.asarray([xy], float))[0] <= 0.1:
+        raise UserError(f"{option} {xy[0]:g} {xy[1]:g}: inside or touching an object")
+
+
+def _flow(args) -> int:
+    from pathlib import Path
+    from bulletnav.cli.episodes import load_worlds
+    world = load_worlds([args.world])[0]
+    _inside(world, args.goal, "--goal")
+    if args.start is not None:
+        _inside(world, args.start, "--start")
+    if args.model and not Path(args.model).is_file():
+        raise UserError(f"--model {args.model}: no such file")
+    out = writable_path(args.out, "--out")
+    if args.spacing > min(world.arena) / 2:
+        raise UserError(f"--spacing {args.spacing:g}: wider than half the arena")
+    if world.arena[0] * world.arena[1] / args.spacing ** 2 > 40000:
+        raise UserError(f"--spacing {args.spacing:g}: over 40000 cells; use a wider spacing")
+    from bulletnav.experiments.flow import compute_flow
+    from bulletnav.plots.flow import render_flow
+    flow = compute_flow(world, tuple(args.goal), args.navigator, spacing=args.spacing,
+                        start=args.start, model=args.model or None)
+    atomic_write_bytes(out, render_flow(world, flow, f"{world.name}: {args.navigator}"))
+    doc = {"world": world.name, "navigator": args.navigator, "goal": list(args.goal),
+           "start": list(flow.start), "spacing": args.spacing, "out": str(out), **flow.summary()}
+    if args.json:
+        emit_json(doc)
+    else:
+        print(f"{out}: {doc['trap_cells']} trap cells in {doc['trap_regions']} regions, "
+              f"{doc['facing_cells']} facing cells, of {doc['cells']} cells", file=sys.stdout)
+    return EXIT_OK

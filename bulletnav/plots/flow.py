@@ -1,0 +1,69 @@
+"""Lines of motion (Fig. 6) drawn over the world: a quiver of unit directions,
+trap cells shaded red, facing cells that the navigator's memory resolves in
+amber (experiments/flow.py defines both), start and goal marked.
+
+render_flow(world, flow, title) -> PNG bytes.
+"""
+from __future__ import annotations
+
+import io
+
+import matplotlib.pyplot as plt
+import numpy as np
+from matplotlib.lines import Line2D
+from matplotlib.patches import Circle, Patch, Polygon, Rectangle
+
+from bulletnav.core.world import World
+from bulletnav.plots.world import SURFACE_COLOUR, SURFACE_EDGE
+
+
+def _objects(ax, world: World) -> None:
+    for b in world.all_boxes():
+        ax.add_patch(Polygon(b.corners(), closed=True, facecolor=SURFACE_COLOUR[b.surface],
+                             edgecolor=SURFACE_EDGE[b.surface], lw=1.0, zorder=2))
+    for c in world.cylinders:
+        ax.add_patch(Circle(c.center, c.radius, facecolor=SURFACE_COLOUR[c.surface],
+                            edgecolor=SURFACE_EDGE[c.surface], lw=1.0, zorder=2))
+
+
+def _cells(ax, flow, mask, spacing: float, colour: str) -> None:
+    for j, i in zip(*np.nonzero(mask)):
+        ax.add_patch(Rectangle((flow.xs[i] - spacing / 2, flow.ys[j] - spacing / 2), spacing, spacing,
+                               facecolor=colour, alpha=0.35, lw=0, zorder=1))
+
+
+def render_flow(world: World, flow, title: str = "", dpi: int = 110) -> bytes:
+    """The flow as PNG bytes (flow: experiments.flow.Flow)."""
+    spacing = float(flow.xs[1] - flow.xs[0]) if len(flow.xs) > 1 else 1.0
+    gx, gy = np.meshgrid(flow.xs, flow.ys)
+    ok = np.isfinite(flow.direction)
+    fig, ax = plt.subplots(figsize=(2.4 + world.arena[0], 0.8 + world.arena[1]), dpi=dpi)
+    try:
+        ax.add_patch(Rectangle((0, 0), *world.arena, fill=False, ls="--", lw=1.0, ec="black"))
+        _cells(ax, flow, flow.facing & ~flow.trap, spacing, "#f2b134")
+        _cells(ax, flow, flow.trap, spacing, "#e8413c")
+        _objects(ax, world)
+        ax.quiver(gx[ok], gy[ok], np.cos(flow.direction[ok]), np.sin(flow.direction[ok]),
+                  np.where(flow.trap[ok], 1.0, 0.0), cmap="coolwarm", clim=(0, 1), angles="xy",
+                  scale_units="xy", scale=1.0 / (0.8 * spacing), width=0.0025, zorder=3)
+        ax.plot(*flow.start, "o", ms=8, mfc="white", mec="black", zorder=5)
+        ax.plot(*flow.goal, "*", ms=15, mfc="gold", mec="black", zorder=5)
+        s = flow.summary()
+        ax.set_title(f"{title}  trap cells {s['trap_cells']} in {s['trap_regions']} regions "
+                     f"(of {s['cells']})", fontsize=10)
+        ax.legend(handles=[Patch(facecolor="#e8413c", alpha=0.35, label="trap: flows face each other\nand the robot turns back"),
+                           Patch(facecolor="#f2b134", alpha=0.35, label="facing, resolved by memory"),
+                           Line2D([], [], marker="o", ls="", mfc="white", mec="black", label="start S"),
+                           Line2D([], [], marker="*", ms=12, ls="", mfc="gold", mec="black", label="goal G")],
+                  loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8, frameon=False)
+        ax.set_xlim(-0.2, world.arena[0] + 0.2)
+        ax.set_ylim(-0.2, world.arena[1] + 0.2)
+        ax.set_aspect("equal")
+        ax.set_xlabel("x [m]")
+        ax.set_ylabel("y [m]")
+        fig.tight_layout()
+        buf = io.BytesIO()
+        fig.savefig(buf, format="png")
+        return buf.getvalue()
+    finally:
+        plt.close(fig)
