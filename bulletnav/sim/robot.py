@@ -25,7 +25,7 @@ from bulletnav.core.interfaces import TricycleCommand
 from bulletnav.core.kinematics import TricycleParams, odometry_step, rear_wheel_speeds
 from bulletnav.errors import UserError
 from bulletnav.sim.client import pybullet_module
-from bulletnav.sim.robot_parts import (JOINT_NAMES, SONAR_LINK, JointInfo, JointState, SlipParams,
+from bulletnav.sim.robot_parts import (JOINT_NAMES, JointInfo, JointState, SlipParams,
                                        apply_slip, joint_infos, load_tricycle)
 
 __all__ = ["BulletTricycle", "SlipParams", "JointInfo", "DRIVE_PHYSICS_DT"]
@@ -57,19 +57,22 @@ class BulletTricycle:
         client.setPhysicsEngineParameter(numSolverIterations=int(solver_iterations))
         self.body = load_tricycle(client, urdf, [0, 0, params.wheel_radius + _SPAWN_LIFT], [0, 0, 0, 1],
                                   rolling_radius_loss=slip.rolling_radius_loss)
-        self.joints = joint_infos(client, self.body)
-        missing = [n for n in JOINT_NAMES if n not in self.joints]
-        if missing:
-            raise UserError(f"{urdf}: URDF lacks the joint(s) {', '.join(missing)}")
-        self._left, self._right, self._steer_j, self._front = (
-            self.joints[n].index for n in JOINT_NAMES[:4])
-        self._sonar_link = next(j.index for j in self.joints.values() if j.link_name == SONAR_LINK)
+        self._find_joints(urdf)
         self._inertial = client.getDynamicsInfo(self.body, -1)[3:5]  # COM pose in base frame
         self._obstacles = set(scene.obstacle_ids)
         apply_slip(client, self.body, scene.ground, self.joints, slip)
         # the front wheel rolls freely: switch off PyBullet's default velocity motor
         client.setJointMotorControl2(self.body, self._front, self._VELOCITY_CONTROL, force=0)
         self.reset(Pose2(0.0, 0.0, 0.0))
+
+    def _find_joints(self, urdf) -> None:
+        self.joints = joint_infos(self.client, self.body)
+        missing = [n for n in JOINT_NAMES if n not in self.joints]
+        if missing:
+            raise UserError(f"{urdf}: URDF lacks the joint(s) {', '.join(missing)}")
+        self._left, self._right, self._steer_j, self._front = (
+            self.joints[n].index for n in JOINT_NAMES[:4])
+        self._sonar_link = self.joints["sonar_joint"].index  # PyBullet: child link index = joint index
 
     # ---- Robot protocol --------------------------------------------------
 
