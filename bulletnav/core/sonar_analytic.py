@@ -10,7 +10,7 @@ from __future__ import annotations
 import numpy as np
 
 from bulletnav.core.geometry import Shapes2D
-from bulletnav.core.raycast import _box_spans, _cylinder_spans, sector_min_ranges, taller_than
+from bulletnav.core.raycast import _box_spans, _cylinder_spans, first_distances, sector_min_ranges, taller_than
 from bulletnav.core.sonar_echo import reduce_hits
 from bulletnav.core.sonar_model import MODES, RayHits, SonarConfig, SonarScan, layout_rays
 
@@ -187,8 +187,13 @@ class AnalyticSonar:
 
     def _cast(self, layout, position_xyz):
         """One origin: cast each level direction once for all elevations; else ray by ray."""
-        if np.shape(position_xyz) != (3,) or self.mode != "realistic":
+        if np.shape(position_xyz) != (3,):
             return cast_upright(self.shapes, layout.origins, layout.dirs, self.config.max_range)
+        if self.mode == "ideal":  # level fan: first footprints above the sonar (no normals needed)
+            visible = taller_than(self.shapes, float(position_xyz[2]))
+            dist = first_distances(visible, position_xyz[:2], layout.dirs[:, :2])
+            hit = dist <= self.config.max_range
+            return RayHits(hit, np.where(hit, dist, np.inf), np.zeros((len(dist), 3)), np.zeros(len(dist), bool))
         n_e = self.config.rays_v
         level = layout.dirs[::n_e, :2]
         level = level / np.linalg.norm(level, axis=1, keepdims=True)

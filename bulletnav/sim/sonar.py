@@ -58,6 +58,10 @@ class BulletSonar:
             raise ValueError(f"sonar mode must be one of {MODES}: {mode!r}")
         self.client, self.scene, self.config, self.rng, self.mode = client, scene, config, rng, mode
         self.ignore = frozenset(int(b) for b in ignore_bodies)
+        # body id -> smooth, as an array; ids past its end (bodies added later) count as smooth
+        top = max(scene.surface_of, default=0) + 2
+        self._smooth = np.ones(top, bool)
+        self._smooth[[b for b, s in scene.surface_of.items() if s != "smooth"]] = False
 
     def scan(self, position_xyz, ref_angle: float, with_rays: bool = True) -> SonarScan:
         """24 ranges [m]; rays None unless with_rays (same signature as AnalyticSonar)."""
@@ -86,6 +90,6 @@ class BulletSonar:
             todo = todo[again]
             if not len(todo):
                 break
-        smooth = np.array([self.scene.surface_of.get(int(b), "smooth") == "smooth" for b in body])
         hit = body >= 0
+        smooth = self._smooth[np.minimum(np.where(hit, body, 0), len(self._smooth) - 1)]
         return RayHits(hit, dist, normal, smooth & hit)
