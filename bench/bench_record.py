@@ -100,20 +100,22 @@ def part_lab(out: Path, navigator: str, repeats: int) -> None:
 
 
 class TimedRecorder(EpisodeRecorder):
-    """An EpisodeRecorder that adds up the wall time spent in it."""
-    spent = 0.0
+    """An EpisodeRecorder that adds up the wall and CPU time spent in it."""
+    wall = cpu = 0.0
+
+    def _timed(self, fn, *args):
+        w0, c0 = time.perf_counter(), time.process_time()
+        try:
+            return fn(*args)
+        finally:
+            TimedRecorder.wall += time.perf_counter() - w0
+            TimedRecorder.cpu += time.process_time() - c0
 
     def record_step(self, record) -> None:
-        t0 = time.perf_counter()
-        super().record_step(record)
-        TimedRecorder.spent += time.perf_counter() - t0
+        self._timed(super().record_step, record)
 
     def close(self, outcome: str):
-        t0 = time.perf_counter()
-        try:
-            return super().close(outcome)
-        finally:
-            TimedRecorder.spent += time.perf_counter() - t0
+        return self._timed(super().close, outcome)
 
 
 def part_lab_inprocess(out: Path, navigator: str) -> None:
@@ -128,21 +130,21 @@ def part_lab_inprocess(out: Path, navigator: str) -> None:
     if navigator != "context":
         opts = replace(opts, navigator=navigator)
     worlds = [load_world(p) for p in sorted(worlds_dir().glob("lab-*.toml"))]
-    total = steps = 0.0
+    wall = cpu = steps = 0.0
     runs = 0
     for world in worlds:
         for task in range(len(world.tasks)):
             rec = TimedRecorder(out / f"{world.name}-{task}.rrd", world, "tricycle", task, 0)
-            t0 = time.perf_counter()
+            w0, c0 = time.perf_counter(), time.process_time()
             result = run_episode(world, task, opts, recorder=rec)
-            total += time.perf_counter() - t0
+            wall, cpu = wall + time.perf_counter() - w0, cpu + time.process_time() - c0
             steps += result.run["steps"]
             runs += 1
-    spent = TimedRecorder.spent
-    print(f"{runs} lab episodes ({navigator}) in-process: {total:.2f} s, {int(steps)} steps "
-          f"({1000 * (total - spent) / steps:.2f} ms/step without the recorder); recorder {spent:.2f} s "
-          f"= {1000 * spent / runs:.0f} ms/episode, {1000 * spent / steps:.3f} ms/step: "
-          f"+{100 * spent / (total - spent):.1f} % over not recording")
+    for name, total, spent in (("wall", wall, TimedRecorder.wall), ("cpu", cpu, TimedRecorder.cpu)):
+        print(f"{runs} lab episodes ({navigator}) in-process, {name} time: {total:.2f} s for {int(steps)} steps "
+              f"({1000 * (total - spent) / steps:.2f} ms/step without the recorder); recorder {spent:.2f} s "
+              f"= {1000 * spent / runs:.0f} ms/episode, {1000 * spent / steps:.3f} ms/step: "
+              f"+{100 * spent / (total - spent):.1f} % over not recording")
 
 
 def main() -> None:
