@@ -21,7 +21,7 @@ from bulletnav.cli.common import (EXIT_FAILURE, EXIT_OK, add_json, add_scheduler
 from bulletnav.errors import UserError
 
 NAV_CHOICES = {
-    "navigator": ("context", "reactive", "teacher"),
+    "navigator": ("context", "reactive", "teacher", "goal", "potential", "vfh"),
     "robot": ("point", "tricycle"),
     "dynamics": ("kinematic", "bullet"),
     "sonar": ("ideal", "realistic"),
@@ -45,7 +45,7 @@ def add_nav_options(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--speed", type=positive_float, default=0.3, metavar="M/S",
                         help="tricycle speed [m/s] (default 0.3)")
     parser.add_argument("--step", type=positive_float, default=None, metavar="M",
-                        help="point robot step [m] (default 0.06 reactive, 0.2 context/teacher)")
+                        help="point robot step [m] (default 0.06 reactive, 0.2 for the others)")
     add_seed(parser)
 
 

@@ -17,12 +17,13 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, replace
 
-NAVIGATORS = ("context", "reactive", "teacher")
+NAVIGATORS = ("context", "reactive", "teacher", "goal", "potential", "vfh")  # last three: navigators/classical.py
 ROBOTS = ("point", "tricycle")
 DYNAMICS = ("kinematic", "bullet")
 SONARS = ("ideal", "realistic")
 POSES = ("truth", "odometry")
-POINT_STEP = {"reactive": 0.06, "context": 0.2, "teacher": 0.2}  # [m] paper sections 4, 5
+POINT_STEP = {"reactive": 0.06, "context": 0.2, "teacher": 0.2,  # [m] paper sections 4, 5
+              "goal": 0.2, "potential": 0.2, "vfh": 0.2}  # classical baselines at the context step
 BUDGET_FACTOR = 4.0
 BUDGET_SLACK = 50  # [steps]
 
@@ -42,6 +43,9 @@ class EpisodeOptions:
     speed: float = 0.3  # [m/s] tricycle forward speed
     step: float = 0.0  # [m] point robot step; 0 = POINT_STEP[navigator]
     slip: bool = True  # wheel slip in PyBullet dynamics (the lab's drift source)
+    # sonar knobs of the surfaces study (experiments/surfaces.py); defaults = SonarConfig's
+    sonar_half_angle: float = 12.5  # [deg] horizontal half-angle of a ping's cone
+    sonar_critical_angle: float = 22.5  # [deg] smooth surfaces: no echo beyond this incidence
 
     def __post_init__(self) -> None:
         for name, allowed in (("navigator", NAVIGATORS), ("robot", ROBOTS),
@@ -62,6 +66,10 @@ class EpisodeOptions:
             value = getattr(self, name)
             if not (math.isfinite(value) and value > 0):
                 raise ValueError(f"--{name}: must be finite and > 0, got {value}")
+        for name in ("sonar_half_angle", "sonar_critical_angle"):
+            value = getattr(self, name)
+            if not (math.isfinite(value) and 0 <= value <= 90):
+                raise ValueError(f"--{name.replace('_', '-')}: must lie in [0, 90] deg, got {value}")
         if not (math.isfinite(self.step) and self.step >= 0):
             raise ValueError(f"--step: must be finite and >= 0, got {self.step}")
 
@@ -74,6 +82,12 @@ class EpisodeOptions:
             pose=self.pose or ("truth" if point else "odometry"),
             step=(self.step or POINT_STEP[self.navigator]) if point else 0.0,
         )
+
+    def sonar_config(self):
+        """The SonarConfig of this run: the defaults with the two study knobs applied."""
+        from bulletnav.core.sonar_model import SonarConfig
+        return SonarConfig(half_angle=math.radians(self.sonar_half_angle),
+                           smooth_critical_angle=math.radians(self.sonar_critical_angle))
 
     @property
     def step_length(self) -> float:

@@ -77,16 +77,18 @@ def _robot(shapes: Shapes2D, opts: EpisodeOptions, client, scene):
 
 
 def _sonar(shapes: Shapes2D, opts: EpisodeOptions, client, scene, rng, robot):
-    from bulletnav.core.sonar_model import SonarConfig
     if client is None:
         from bulletnav.core.sonar_analytic import AnalyticSonar
-        return AnalyticSonar(shapes, SonarConfig(), rng, opts.sonar)
+        return AnalyticSonar(shapes, opts.sonar_config(), rng, opts.sonar)
     from bulletnav.sim.sonar import BulletSonar
     own = (robot.body,) if hasattr(robot, "body") else ()  # the sonar looks through its own robot
-    return BulletSonar(client, scene, SonarConfig(), rng, opts.sonar, ignore_bodies=own)
+    return BulletSonar(client, scene, opts.sonar_config(), rng, opts.sonar, ignore_bodies=own)
 
 
 def _navigator(opts: EpisodeOptions):
+    if opts.navigator in ("goal", "potential", "vfh"):
+        from bulletnav.navigators.classical import classical_navigator
+        return classical_navigator(opts.navigator, opts.robot, step=opts.step, speed=opts.speed)
     if opts.navigator == "teacher":
         from bulletnav.navigators.teacher import TeacherNavigator
         return TeacherNavigator(opts.robot, step=opts.step, speed=opts.speed)
