@@ -124,6 +124,14 @@ def options_from(args):
         raise UserError(str(err)) from None
 
 
+def check_model(opts) -> None:
+    """Load --model once here: bad weights are one line and exit 2 before a campaign starts,
+    not an error row in each of its runs."""
+    if opts.model and opts.navigator in ("context", "reactive"):
+        from bulletnav.navigators.neural import neural_navigator
+        neural_navigator(opts.navigator, opts.robot, opts.model)
+
+
 def output_dir(text: str, option: str) -> Path:
     """Create an output folder; UserError when it cannot be."""
     p = Path(text)
@@ -182,6 +190,7 @@ def _eval(args) -> int:
     from bulletnav.experiments.paper import markdown_rows
     worlds = load_worlds(args.worlds)
     opts = options_from(args)
+    check_model(opts)
     results = writable_path(args.results, "--results") if args.results else None
     doc = _campaign(args, worlds, opts, results, "eval")
     doc["options"] = opts.as_dict()
@@ -196,6 +205,9 @@ def _lab(args) -> int:
     out = output_dir(args.out, "--out")
     if args.model and not Path(args.model).is_file():
         raise UserError(f"--model {args.model}: no such file")
+    if args.model:
+        from bulletnav.experiments.lab import lab_options
+        check_model(lab_options(args.model, args.seed))
     record_dir = output_dir(args.record_dir, "--record-dir") if args.record_dir else None
     doc, text = run_lab(out, model=args.model, seed=args.seed, workers=args.workers,
                         record_dir=record_dir, progress=not args.no_progress)
