@@ -50,8 +50,9 @@ class UrdfRobot:
         self.tree = rru.UrdfTree.from_file_path(self.urdf)
         self.root_frame = self.tree.root_link().name
         self.steer_joint = find_joint(self.tree, "steer")
-        # the rear wheels spin with the encoder speeds when the records carry them
-        self.wheel_joints = {side: find_joint(self.tree, f"rear_{side}") for side in ("left", "right")}
+        # the rear wheels spin with their speeds when the URDF names them and the records carry them
+        self.wheel_joints = {side: joint for side in ("left", "right")
+                             for joint in [j for j in self.tree.joints() if f"rear_{side}" in j.name][:1]}
 
     def log_static(self, rec: rr.RecordingStream) -> None:
         rec.log_file_from_path(self.urdf, entity_path_prefix=ROBOT_ENTITY, static=True)

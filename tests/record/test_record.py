@@ -242,3 +242,12 @@ def test_recording_id_is_deterministic():
     assert recording_id(w, "tricycle", 0, 0) == recording_id(w, "tricycle", 0, 0)
     assert len({recording_id(w, "tricycle", 0, 0), recording_id(w, "tricycle", 0, 1),
                 recording_id(w, "tricycle", 1, 0), recording_id(w, "point", 0, 0)}) == 4
+
+
+def test_urdf_without_a_steering_joint_is_refused(tmp_path):
+    from bulletnav.resources import urdf_path
+    text = urdf_path().read_text().replace("steering_joint", "front_pivot")
+    bad = tmp_path / "pivot.urdf"
+    bad.write_text(text)
+    with pytest.raises(ValueError, match="'steer'"):
+        EpisodeRecorder(tmp_path / "x.rrd", lab_world(), "tricycle", 0, 0, urdf=bad)
