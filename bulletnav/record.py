@@ -6,16 +6,18 @@ timelines "step" (sequence) and "sim_time" (duration). Entity tree:
 
   world/floor, world/walls, world/objects/{boxes,cylinders}, world/task   static
   world/robot/...            the URDF tricycle (or the point robot's disc), true pose
+  transforms/...             world -> URDF root link (the pose) and the joints (steering, wheels)
   world/robot/sonar/arcs     each step's 24 ranges as 15 deg arcs (Fig. 12)
-  world/robot/sonar/rays     the rays, lost echoes red; .../lost their end points
+  world/robot/sonar/rays     the rays: echo blue, lost echo red (.../lost: their ends), miss grey
   world/odometry/ghost       the believed pose (wireframe footprint)
   world/odometry/{true_path,odom_path,sonar_arcs}
   net/{inputs,context,outputs}  bar charts (Fig. 3)
-  series/...                 drift, steering, wheel speeds, clearance
+  series/...                 drift, steering (measured, commanded), wheel speeds, clearance
   events                     collisions, goal, outcome
 
 Records are buffered and sent as columns when the episode closes, then the
 file is renamed into place, so a recording is either whole or absent.
+Bad arguments raise ValueError (the CLI turns them into a UserError).
 """
 from __future__ import annotations
 
