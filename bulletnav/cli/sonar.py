@@ -5,7 +5,7 @@ import sys
 from pathlib import Path
 
 from bulletnav.cli.common import (add_json, add_seed, atomic_write_bytes, atomic_write_text, emit_json,
-                                  positive_int, writable_path)
+                                  positive_float, positive_int, writable_path)
 from bulletnav.errors import UserError
 
 
@@ -19,6 +19,10 @@ def register(sub) -> None:
                        help="folder for the CSV and PNG files (default sonar-study)")
     study.add_argument("--trials", type=positive_int, default=20, metavar="N",
                        help="scans per setting (echo loss: 5 N pings per incidence); default 20")
+    study.add_argument("--sweep-step", type=positive_float, default=0.5, metavar="DEG",
+                       help="ping axis step of the width sweep, dividing 15 (default 0.5)")
+    study.add_argument("--gap-step", type=positive_float, default=0.02, metavar="M",
+                       help="step of the gap search from 0.10 to 1.60 m (default 0.02)")
     add_json(study)
     study.set_defaults(func=_study)
 
@@ -35,11 +39,21 @@ def _out_dir(text: str) -> Path:
     return out
 
 
+def _check_steps(args) -> None:
+    ratio = 15.0 / args.sweep_step
+    if args.sweep_step > 15.0 or abs(ratio - round(ratio)) > 1e-9:
+        raise UserError(f"--sweep-step {args.sweep_step:g}: must divide 15 deg (e.g. 0.5, 1, 2.5)")
+    if args.gap_step > 1.5:
+        raise UserError(f"--gap-step {args.gap_step:g}: must be at most 1.5 m (the gaps span 0.10 to 1.60 m)")
+
+
 def _study(args) -> int:
     from bulletnav.experiments.sonar_study import run_study
     from bulletnav.plots.sonar import echo_loss_plot, gap_plot, width_plot
+    _check_steps(args)
     out = _out_dir(args.out)
-    doc, rows, tables = run_study(seed=args.seed, trials=args.trials)
+    doc, rows, tables = run_study(seed=args.seed, trials=args.trials, sweep_step=args.sweep_step,
+                                  gap_step=args.gap_step)
     for name, text in tables.items():
         atomic_write_text(out / name, text)
     atomic_write_bytes(out / "sonar_width.png", width_plot(rows["width"], doc["true_width_deg"]))

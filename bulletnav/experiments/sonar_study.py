@@ -30,7 +30,14 @@ FREE_RANGE = 1.5  # [m] R_x: a sector whose range exceeds this counts as free
 SURFACES = ("corrugated", "smooth")
 SWEEP_STEP = 0.5  # [deg]
 INCIDENCES = tuple(range(0, 81, 5))  # [deg]
-GAPS = tuple(np.round(np.arange(0.10, 1.601, 0.02), 2))  # [m]
+GAP_STEP = 0.02  # [m]
+GAP_RANGE = (0.10, 1.60)  # [m] narrowest and widest gap tried
+
+
+def gap_widths(step: float = GAP_STEP) -> tuple[float, ...]:
+    """[m] the gaps tried, GAP_RANGE in steps of `step`."""
+    n = int(round((GAP_RANGE[1] - GAP_RANGE[0]) / step))
+    return tuple(float(round(GAP_RANGE[0] + i * step, 6)) for i in range(n + 1))
 
 
 def _world(boxes=(), cylinders=()) -> World:
@@ -101,7 +108,8 @@ def sweep(sonar, trials: int, step_deg: float = SWEEP_STEP) -> tuple[np.ndarray,
     return axes[order], frac[order]
 
 
-def apparent_widths(config: SonarConfig, seed: np.random.SeedSequence, trials: int):
+def apparent_widths(config: SonarConfig, seed: np.random.SeedSequence, trials: int,
+                    step_deg: float = SWEEP_STEP):
     """{"box"|"cylinder": {surface: deg}} and CSV rows (object, surface, axis, fraction)."""
     widths: dict[str, dict[str, float]] = {"box": {}, "cylinder": {}}
     rows = []
@@ -110,8 +118,8 @@ def apparent_widths(config: SonarConfig, seed: np.random.SeedSequence, trials: i
         for surface in SURFACES:
             world = _world(boxes=[make(surface)]) if kind == "box" else _world(cylinders=[make(surface)])
             with _Bench(world, config, next(seeds)) as sonar:
-                axes, frac = sweep(sonar, trials)
-            widths[name][surface] = float(np.sum(frac >= 0.5) * SWEEP_STEP)
+                axes, frac = sweep(sonar, trials, step_deg)
+            widths[name][surface] = float(np.sum(frac >= 0.5) * step_deg)
             rows += [(name, surface, float(a), float(f)) for a, f in zip(axes, frac) if abs(a) <= 60]
     return widths, rows
 
@@ -176,17 +184,17 @@ def narrowest_reliable(gaps, free) -> float:
     return best
 
 
-def narrowest_gaps(config: SonarConfig, seed: np.random.SeedSequence, trials: int):
-    """{surface: m} (inf if none of GAPS is seen free) and rows (surface, gap, free fraction)."""
-    out, rows = {}, []
-    seeds = iter(seed.spawn(2 * len(GAPS)))
+def narrowest_gaps(config: SonarConfig, seed: np.random.SeedSequence, trials: int, step: float = GAP_STEP):
+    """{surface: m} (inf if no gap tried is seen free) and rows (surface, gap, free fraction)."""
+    out, rows, gaps = {}, [], gap_widths(step)
+    seeds = iter(seed.spawn(2 * len(gaps)))
     for surface in SURFACES:
         free = []
-        for gap in GAPS:
+        for gap in gaps:
             with _Bench(_world(boxes=gap_boxes(gap, surface)), config, next(seeds)) as sonar:
                 free.append(free_fraction(sonar, gap, trials))
-        rows += [(surface, float(g), f) for g, f in zip(GAPS, free)]
-        out[surface] = narrowest_reliable(GAPS, free)
+        rows += [(surface, float(g), f) for g, f in zip(gaps, free)]
+        out[surface] = narrowest_reliable(gaps, free)
     return out, rows
 
 
@@ -195,14 +203,17 @@ def _csv(header: str, rows) -> str:
     return "\n".join(lines) + "\n"
 
 
-def run_study(seed: int = 0, trials: int = 20, config: SonarConfig | None = None):
-    """The study's JSON document and its tables {file name: CSV text}."""
+def run_study(seed: int = 0, trials: int = 20, config: SonarConfig | None = None,
+              sweep_step: float = SWEEP_STEP, gap_step: float = GAP_STEP):
+    """The study's JSON document, its rows for plots, and its tables {file name: CSV text}.
+
+    sweep_step [deg] and gap_step [m] set the resolution of the width sweep and the gap search."""
     config = config or SonarConfig()
     s_width, s_loss, s_gap = np.random.SeedSequence(seed).spawn(3)
     with study_client():
-        widths, width_rows = apparent_widths(config, s_width, trials)
+        widths, width_rows = apparent_widths(config, s_width, trials, sweep_step)
         loss = echo_loss(config, s_loss, 5 * trials)
-        gaps, gap_rows = narrowest_gaps(config, s_gap, trials)
+        gaps, gap_rows = narrowest_gaps(config, s_gap, trials, gap_step)
     doc = {
         "apparent_width_deg": widths,
         "true_width_deg": true_widths(),
@@ -210,6 +221,8 @@ def run_study(seed: int = 0, trials: int = 20, config: SonarConfig | None = None
         "narrowest_free_gap_m": gaps,
         "seed": seed,
         "trials": trials,
+        "sweep_step_deg": sweep_step,
+        "gap_step_m": gap_step,
         "sonar_height_m": SONAR_HEIGHT,
         "cone_half_angle_deg": math.degrees(config.half_angle),
         "smooth_critical_angle_deg": math.degrees(config.smooth_critical_angle),

@@ -8,12 +8,15 @@ import pytest
 
 from bulletnav.cli import main
 
+QUICK = ["--json", "--trials", "1", "--sweep-step", "1", "--gap-step", "0.1", "--seed", "3"]
+
 
 @pytest.fixture(scope="module")
 def study(tmp_path_factory):
     out = tmp_path_factory.mktemp("study")
-    proc = subprocess.run([str(Path(sys.executable).parent / "bulletnav"), "sonar", "study", "--json", "--trials", "2",
-                           "--seed", "3", "--out", str(out)], capture_output=True, text=True, timeout=300)
+    script = str(Path(sys.executable).parent / "bulletnav")
+    proc = subprocess.run([script, "sonar", "study", *QUICK, "--out", str(out)],
+                          capture_output=True, text=True, timeout=300)
     return proc, out
 
 
@@ -36,7 +39,7 @@ def test_study_json_has_the_contract_fields(study):
 
 def test_same_seed_same_bytes(study, tmp_path, capfd):
     proc, _ = study
-    assert main(["sonar", "study", "--json", "--trials", "2", "--seed", "3", "--out", str(tmp_path)]) == 0
+    assert main(["sonar", "study", *QUICK, "--out", str(tmp_path)]) == 0
     assert capfd.readouterr().out == proc.stdout
 
 
@@ -47,6 +50,13 @@ def test_bad_out_is_one_line_exit_2(tmp_path, capfd):
     err = capfd.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "--out" in err[0]
     assert main(["sonar", "study", "--out", str(tmp_path / "no" / "such")]) == 2
+
+
+def test_bad_steps_are_one_line_exit_2(capfd):
+    assert main(["sonar", "study", "--sweep-step", "0.7"]) == 2
+    assert main(["sonar", "study", "--gap-step", "2"]) == 2
+    err = capfd.readouterr().err.strip().splitlines()
+    assert len(err) == 2 and "--sweep-step" in err[0] and "--gap-step" in err[1]
 
 
 def test_bad_trials_is_one_line_exit_2(capfd):
