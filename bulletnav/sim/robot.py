@@ -36,7 +36,7 @@ DRIVE_SOLVER_ITERATIONS = 50  # PyBullet default; at 20 the slip drift depends o
 # enough to follow a 120 deg/s slew without lag, yet stable at DRIVE_PHYSICS_DT.
 STEER_POSITION_GAIN = 0.6
 STEER_VELOCITY_GAIN = 1.0
-_SPAWN_LIFT = 0.002  # [m] start just above the floor so no contact starts penetrated
+_SPAWN_LIFT = 0.0  # [m] start touching: a drop of even 2 mm sinks 9 mm into the floor in one 1/30 s step
 
 
 class BulletTricycle:

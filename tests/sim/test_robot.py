@@ -197,3 +197,18 @@ def test_full_size_calibration_at_many_headings(heading_deg):
                            SlipParams.off(), heading)
         assert out["radius_measured"] == pytest.approx(radius, rel=0.05)
         assert out["radius_spread"] < 0.02 * radius
+
+
+def test_wheels_roll_round_not_as_polygons(floor):
+    """PyBullet's default hull for a URDF cylinder rolls like a polygon: the axle bobs
+    and the encoders misread the distance. The implicit cylinders must not."""
+    client, scene, _ = floor
+    robot = BulletTricycle(client, scene, slip=SlipParams.off())
+    robot.reset(Pose2(1.0, 1.0, 0.4))
+    heights = []
+    for k in range(90):  # 2 m at 0.3 m/s after the ramp, sampled every physics step
+        robot.apply(TricycleCommand(0.0, 0.3), robot.physics_dt)
+        if k > 30:
+            heights.append(client.getBasePositionAndOrientation(robot.body)[0][2])
+    assert max(heights) - min(heights) < 2e-4  # [m]
+    assert robot.state()["drift"] < 0.005
