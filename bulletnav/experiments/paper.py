@@ -156,6 +156,9 @@ def markdown_rows(rows: list[dict], paper: list[dict] | None = None) -> str:
 
 def markdown_table(number: str, table: dict) -> str:
     """One table of `paper` with its title."""
-    if "rows" in table and "paper" in table and number != "1":
-        return f"### {table['title']}\n\n{markdown_rows(table['rows'], table['paper'])}\n"
-    return f"### Table {number}\n\n{table.get('markdown', '')}\n"
+    title = table.get("title") or f"Table {number}"
+    if table.get("quick"):
+        title += " [--quick: reduced runs]"
+    if number == "1":  # nets-F's table1() renders its own markdown
+        return f"### {title}\n\n{table.get('markdown', '')}\n"
+    return f"### {title}\n\n{markdown_rows(table['rows'], table['paper'])}\n"

@@ -1,0 +1,59 @@
+"""`bulletnav paper [--table N] [--quick] [--json] [--workers N] [--results FILE]`.
+
+Tables 1-5 of the paper regenerated, each beside the paper's figures, as
+markdown (stdout; stderr under --json) and as {"tables": {"1": ..., ...}}.
+Exit 0 when every run ran, 1 when some run raised or lost its worker.
+"""
+from __future__ import annotations
+
+import sys
+
+from bulletnav.cli.common import (EXIT_FAILURE, EXIT_OK, add_json, add_scheduler, add_seed, emit_json,
+                                  positive_int, writable_path)
+
+TABLES = ("1", "2", "3", "4", "5")
+
+
+def register(sub) -> None:
+    paper = sub.add_parser("paper", help="the paper's tables beside its figures")
+    paper.add_argument("--table", choices=TABLES, action="append", default=None, metavar="N",
+                       help="only table N (1-5; may be repeated)")
+    paper.add_argument("--quick", action="store_true",
+                       help="a reduced version (2 worlds x 3 tasks per set) for CI")
+    paper.add_argument("--workers", type=positive_int, default=None, metavar="N",
+                       help="worker processes (default: all cores)")
+    paper.add_argument("--results", metavar="FILE", default=None,
+                       help="results file (JSON lines) of the episodes; an interrupted run resumes")
+    paper.add_argument("--no-progress", action="store_true", help="no progress bar on stderr")
+    paper.add_argument("--timings", action="store_true",
+                       help="put Table 1's seconds per iteration (wall clock) in the JSON")
+    add_scheduler(paper)
+    add_seed(paper)
+    add_json(paper)
+    paper.set_defaults(func=_paper)
+
+
+def _paper(args) -> int:
+    from bulletnav.experiments.paper import markdown_table, run_tables
+    wanted = sorted(set(args.table or TABLES))
+    results = writable_path(args.results, "--results") if args.results else None
+    tables = {}
+    if "1" in wanted:
+        tables["1"] = _table1(args)
+    episodes = [t for t in wanted if t != "1"]
+    if episodes:
+        tables.update(run_tables(episodes, seed=args.seed, quick=args.quick, workers=args.workers,
+                                 results=results, progress=not args.no_progress,
+                                 scheduler=args.scheduler))
+    out = sys.stderr if args.json else sys.stdout
+    for number in wanted:
+        print(markdown_table(number, tables[number]), file=out, flush=True)
+    if args.json:
+        emit_json({"tables": tables})
+    errors = sum(r.get("errors", 0) for t in tables.values() for r in t.get("rows", []))
+    return EXIT_FAILURE if errors else EXIT_OK
+
+
+def _table1(args) -> dict:
+    from bulletnav.experiments.table1 import table1
+    return table1(seed=args.seed, quick=args.quick, timings=args.timings)

@@ -1,0 +1,60 @@
+"""`bulletnav paper`: tables beside the paper's figures, JSON shape and purity, exit codes."""
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from bulletnav.cli import main as _main
+
+BULLETNAV = str(Path(sys.executable).with_name("bulletnav"))
+ROW_KEYS = {"label", "runs", "success_rate", "collision_rate", "failure_rate",
+            "undulations_per_1000", "episodes"}
+
+
+def main(argv):
+    try:
+        return _main(argv)
+    except SystemExit as stop:
+        return stop.code
+
+
+def test_quick_table4_json_is_pure_and_shaped():
+    proc = subprocess.run([BULLETNAV, "paper", "--table", "4", "--quick", "--json", "--workers", "2",
+                           "--no-progress"], capture_output=True, text=True, timeout=300)
+    assert proc.returncode == 0, proc.stderr
+    doc = json.loads(proc.stdout)  # stdout is exactly one JSON document
+    assert list(doc) == ["tables"] and list(doc["tables"]) == ["4"]
+    table = doc["tables"]["4"]
+    assert [p["label"] for p in table["paper"]] == ["reactive (RPROP)", "context sensitive (RPROP)"]
+    assert table["paper"][1]["success_rate"] == 0.86 and table["paper"][1]["collision_rate"] == 0.14
+    for row in table["rows"]:
+        assert ROW_KEYS <= set(row) and row["runs"] == len(row["episodes"]) == 6
+        assert abs(row["success_rate"] + row["collision_rate"] + row["failure_rate"] - 1) < 1e-9
+    assert "Table 4" in proc.stderr and "| reactive (RPROP) |" in proc.stderr  # markdown on stderr
+
+
+@pytest.mark.slow  # ~15 s: generates the 280-pattern dataset and trains three nets
+def test_quick_table1_comes_from_the_training_runs(capfd):
+    assert main(["paper", "--table", "1", "--quick", "--json"]) == 0
+    table = json.loads(capfd.readouterr().out)["tables"]["1"]
+    assert {"rows", "paper"} <= set(table)
+    assert {r["algo"] for r in table["rows"]} == {"bpepoch", "bpstoch", "rprop"}
+
+
+@pytest.mark.parametrize("argv", [["--table", "9"], ["--workers", "0"], ["--seed", "-3"]])
+def test_bad_options_exit_2(argv, capfd):
+    assert main(["paper", *argv]) == 2
+    err = capfd.readouterr().err
+    assert len(err.strip().splitlines()) == 1 and "Traceback" not in err
+
+
+@pytest.mark.slow
+def test_quick_paper_has_all_five_tables():
+    proc = subprocess.run([BULLETNAV, "paper", "--quick", "--json", "--no-progress"],
+                          capture_output=True, text=True, timeout=600)
+    assert proc.returncode == 0, proc.stderr
+    tables = json.loads(proc.stdout)["tables"]
+    assert sorted(tables) == ["1", "2", "3", "4", "5"]
+    assert [r["label"] for r in tables["5"]["rows"]][:2] == ["simulation", "experiment"]
