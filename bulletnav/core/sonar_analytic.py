@@ -107,27 +107,47 @@ def cast_upright_one_origin(shapes: Shapes2D, origin, u: np.ndarray, elevation: 
     ray (a, e) at flat index a * E + e. The footprints are cast once per direction."""
     o = np.asarray(origin, float)
     cos_e, tan_e = np.cos(elevation), np.tan(elevation)
-    nb, n_a = shapes.n_boxes, len(u)
-    if nb + shapes.n_cylinders == 0:
-        return _floor_only(o, cos_e, tan_e, n_a, max_range)
-    tn, tf, by_x, sx, sy = _box_spans(shapes, o[:2], u, faces=True)
-    cn, cf = _cylinder_spans(shapes, o[:2], u)
-    s_in = np.concatenate([np.where(tn <= tf, tn, np.inf), cn], 1)  # (A, K) level entry
-    s_out = np.concatenate([tf, cf], 1)
-    z_lo, z_hi = _z_spans(o[2], tan_e, np.concatenate([shapes.box_height, shapes.cyl_height]))
-    enter = np.maximum(s_in[:, None, :], z_lo[None])
-    horiz = np.where((enter <= np.minimum(s_out[:, None, :], z_hi[None])) & (enter >= 0.0), enter, np.inf)
-    k = np.argmin(horiz, axis=2)  # (A, E)
-    rows = np.arange(n_a)[:, None]
-    s_hit = horiz[rows, np.arange(len(elevation))[None, :], k]
-    floor = np.where(tan_e < 0.0, -o[2] / np.where(tan_e < 0.0, tan_e, -1.0), np.inf)[None, :]
-    on_floor = floor < s_hit
-    s_hit = np.minimum(s_hit, floor)
+    if shapes.n_boxes + shapes.n_cylinders == 0:
+        return _floor_only(o, cos_e, tan_e, len(u), max_range)
+    tn, tf, faces = _level_spans(shapes, o, u)
+    k, s_hit, on_floor = _nearest_in_height(shapes, o[2], tan_e, tn, tf)
     dist = s_hit / cos_e[None, :]
     hit = dist <= max_range
-    s_side = s_in[rows, k]
+    s_side = tn[np.arange(len(u))[:, None], k]
+    normal = _hit_normals(shapes, o, u, tan_e, k, s_side, s_hit, on_floor, faces)
+    smooth = np.concatenate([shapes.box_smooth, shapes.cyl_smooth])[k] | on_floor
+    flat = dist.size
+    return RayHits(hit.reshape(flat), np.where(hit, dist, np.inf).reshape(flat),
+                   np.where(hit[..., None], normal, 0.0).reshape(flat, 3), (smooth & hit).reshape(flat))
+
+
+def _level_spans(shapes: Shapes2D, o: np.ndarray, u: np.ndarray):
+    """Level entry/exit distances (A, K) into every footprint (boxes, then cylinders) and the
+    boxes' entry faces."""
+    tn, tf, by_x, sx, sy = _box_spans(shapes, o[:2], u, faces=True)
+    cn, cf = _cylinder_spans(shapes, o[:2], u)
+    return (np.concatenate([np.where(tn <= tf, tn, np.inf), cn], 1), np.concatenate([tf, cf], 1),
+            (by_x, sx, sy))
+
+
+def _nearest_in_height(shapes: Shapes2D, z0: float, tan_e: np.ndarray, s_in, s_out):
+    """The nearest body part within [0, height] per ray (A, E): its index, the level distance
+    to the hit, and whether the floor comes first."""
+    z_lo, z_hi = _z_spans(z0, tan_e, np.concatenate([shapes.box_height, shapes.cyl_height]))
+    enter = np.maximum(s_in[:, None, :], z_lo[None])
+    horiz = np.where((enter <= np.minimum(s_out[:, None, :], z_hi[None])) & (enter >= 0.0), enter, np.inf)
+    k = np.argmin(horiz, axis=2)
+    s_hit = np.take_along_axis(horiz, k[..., None], 2)[..., 0]
+    floor = np.where(tan_e < 0.0, -z0 / np.where(tan_e < 0.0, tan_e, -1.0), np.inf)[None, :]
+    return k, np.minimum(s_hit, floor), floor < s_hit
+
+
+def _hit_normals(shapes, o, u, tan_e, k, s_side, s_hit, on_floor, faces) -> np.ndarray:
+    """Normals (A, E, 3): the floor, a top or bottom cap, or the side (box face, cylinder radius)."""
+    nb, rows = shapes.n_boxes, np.arange(len(u))[:, None]
     nx, ny = np.zeros(k.shape), np.zeros(k.shape)
     if nb:
+        by_x, sx, sy = faces
         kb = np.minimum(k, nb - 1)
         fx, c, s = by_x[rows, kb], np.cos(shapes.box_yaw)[kb], np.sin(shapes.box_yaw)[kb]
         lx, ly = np.where(fx, sx[rows, kb], 0.0), np.where(fx, 0.0, sy[rows, kb])
@@ -135,17 +155,12 @@ def cast_upright_one_origin(shapes: Shapes2D, origin, u: np.ndarray, elevation: 
     if shapes.n_cylinders:
         kc, is_cyl = np.clip(k - nb, 0, None), k >= nb
         reach = np.where(np.isfinite(s_side), s_side, 0.0)
-        px, py = o[0] + reach * u[:, :1], o[1] + reach * u[:, 1:]
         r = shapes.cyl_radius[kc]
-        nx = np.where(is_cyl, (px - shapes.cyl_center[kc, 0]) / r, nx)
-        ny = np.where(is_cyl, (py - shapes.cyl_center[kc, 1]) / r, ny)
+        nx = np.where(is_cyl, (o[0] + reach * u[:, :1] - shapes.cyl_center[kc, 0]) / r, nx)
+        ny = np.where(is_cyl, (o[1] + reach * u[:, 1:] - shapes.cyl_center[kc, 1]) / r, ny)
     side = (s_side >= s_hit - 1e-12) & ~on_floor
     nz = np.where(side, 0.0, np.where(on_floor, 1.0, -np.sign(tan_e)[None, :]))
-    normal = np.stack([np.where(side, nx, 0.0), np.where(side, ny, 0.0), nz], axis=-1)
-    smooth = np.concatenate([shapes.box_smooth, shapes.cyl_smooth])[k] | on_floor
-    flat = dist.size
-    return RayHits(hit.reshape(flat), np.where(hit, dist, np.inf).reshape(flat),
-                   np.where(hit[..., None], normal, 0.0).reshape(flat, 3), (smooth & hit).reshape(flat))
+    return np.stack([np.where(side, nx, 0.0), np.where(side, ny, 0.0), nz], axis=-1)
 
 
 def _floor_only(o, cos_e, tan_e, n_a, max_range) -> RayHits:
