@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from bulletnav.core.geometry import Shapes2D, clearance
-from bulletnav.core.raycast import cast_2d, sector_min_ranges, sector_of, taller_than
+from bulletnav.core.raycast import cast_2d, sector_min_ranges, taller_than
 from bulletnav.core.world import Box, Cylinder, World
 
 
