@@ -79,3 +79,18 @@ def test_bullet_sonar_looks_through_its_own_robot():
     bul = run_episode(WORLD, 0, EpisodeOptions(dynamics="bullet", **opts)).steps[0].ranges
     assert np.isfinite(kin).any()
     np.testing.assert_allclose(bul, kin, atol=0.02)
+
+
+@pytest.mark.parametrize("navigator, robot, dynamics", [
+    ("teacher", "point", "kinematic"), ("reactive", "point", "kinematic"),
+    ("context", "point", "kinematic"), ("teacher", "tricycle", "kinematic"),
+    ("context", "tricycle", "kinematic"), ("teacher", "tricycle", "bullet"),
+    ("context", "tricycle", "bullet"),
+])
+def test_each_navigator_and_dynamics_repeats_byte_for_byte(navigator, robot, dynamics):
+    opts = EpisodeOptions(navigator=navigator, robot=robot, dynamics=dynamics,
+                          sonar="realistic", max_steps=15, seed=5)
+    runs = [run_episode(WORLD, 1, opts) for _ in range(2)]
+    a, b = (json.dumps(r.run, sort_keys=True) for r in runs)
+    assert a == b
+    assert [s.command for s in runs[0].steps] == [s.command for s in runs[1].steps]
