@@ -1,0 +1,111 @@
+"""Faults through the command line: a worker killed by a signal mid-`eval` loses only its
+run (an error row with world, task and seed, exit 1), and the same `eval --results`
+again completes it without redoing the finished runs, ending where a clean eval ends.
+
+tests/experiments/test_campaign.py (loop-H) covers run_campaign itself (os._exit in a
+worker, a raising run, a cut results line); here the death is a real SIGKILL and the
+path is the CLI's, with the campaign's job function swapped in the module the CLI
+imports it from (workers unpickle these module-level functions by name).
+"""
+import functools
+import json
+import os
+import signal
+from pathlib import Path
+
+import pytest
+
+from bulletnav.experiments import campaign
+
+from conftest import POINT_TEACHER, cli
+
+WORLD3 = """name = "trio"
+arena = [4.0, 3.0]
+[[box]]
+center = [2.0, 1.5]
+size = [0.4, 0.8, 0.6]
+[[task]]
+start = [0.5, 1.5, 0.0]
+goal = [3.5, 1.6]
+[[task]]
+start = [0.5, 0.6, 0.0]
+goal = [3.5, 2.4]
+[[task]]
+start = [0.6, 2.5, 0.0]
+goal = [3.4, 0.5]
+"""
+
+
+def logged_job(log_dir: str, job):
+    """Note that the job ran (a file per run), then run it for real."""
+    Path(log_dir, f"{job.task}.{os.getpid()}.{len(os.listdir(log_dir))}").write_text(job.key)
+    return campaign.run_job(job)
+
+
+def killed_job(log_dir: str, job):
+    """Task 1's worker is killed by SIGKILL (no exception, no result, no clean-up)."""
+    if job.task == 1:
+        os.kill(os.getpid(), signal.SIGKILL)
+    return logged_job(log_dir, job)
+
+
+def _ran(log_dir: Path) -> list[int]:
+    return sorted(int(p.name.split(".")[0]) for p in log_dir.iterdir())
+
+
+@pytest.fixture()
+def with_job(monkeypatch):
+    """Make the CLI's campaigns run `fn` instead of run_job."""
+    real = campaign.run_campaign
+
+    def use(fn):
+        monkeypatch.setattr(campaign, "run_campaign", functools.partial(real, fn=fn))
+    return use
+
+
+def test_killed_worker_loses_one_run_and_eval_resume_completes_it(tmp_path, with_job, capfd):
+    world = tmp_path / "trio.toml"
+    world.write_text(WORLD3)
+    logs, results = tmp_path / "logs", tmp_path / "r.jsonl"
+    logs.mkdir()
+    args = ["eval", world, *POINT_TEACHER, "--seed", "9", "--workers", "2", "--no-progress",
+            "--json"]
+    assert cli(args) == 0  # the clean eval, for reference
+    clean = json.loads(capfd.readouterr().out)
+
+    with_job(functools.partial(killed_job, str(logs)))
+    assert cli(args + ["--results", results]) == 1  # ran, but a run was lost
+    broken = json.loads(capfd.readouterr().out)
+    assert [r["outcome"] == "error" for r in broken["episodes"]] == [False, True, False]
+    assert broken["episodes"][1] == {"world": "trio", "task": 1, "seed": 9, "outcome": "error",
+                                     "error": "worker process died"}
+    assert broken["errors"] == 1 and broken["runs"] == 2
+    assert [broken["episodes"][i] for i in (0, 2)] == [clean["episodes"][i] for i in (0, 2)]
+    first = _ran(logs)  # a job running beside the killed one is re-run alone (campaign.py)
+    assert set(first) == {0, 2}
+
+    with_job(functools.partial(logged_job, str(logs)))
+    assert cli(args + ["--results", results]) == 0
+    assert json.loads(capfd.readouterr().out) == clean
+    assert _ran(logs) == sorted(first + [1])  # only the lost run ran again
+    rows = [json.loads(line) for line in results.read_text().splitlines()]
+    assert [r["task"] for r in rows] == [0, 1, 2] and all(r["outcome"] != "error" for r in rows)
+
+
+def test_interrupted_results_file_resumes_without_redoing(tmp_path, with_job, capfd):
+    """An eval killed after its first run left one full line and a cut one: resume runs the rest."""
+    world = tmp_path / "trio.toml"
+    world.write_text(WORLD3)
+    logs, results = tmp_path / "logs", tmp_path / "r.jsonl"
+    logs.mkdir()
+    args = ["eval", world, *POINT_TEACHER, "--workers", "1", "--no-progress", "--json",
+            "--results", results]
+    assert cli(args) == 0
+    clean = capfd.readouterr().out
+    lines = results.read_text().splitlines()
+    results.write_text(lines[0] + "\n" + lines[1][: len(lines[1]) // 2])  # as a kill leaves it
+    with_job(functools.partial(logged_job, str(logs)))
+    assert cli(args) == 0
+    assert capfd.readouterr().out == clean
+    assert _ran(logs) == [1, 2]
+    assert results.read_text().splitlines() == lines
