@@ -2,10 +2,10 @@
 
 Targets (issue 7): 100 point-robot runs <= 15 s and the 38 lab runs <= 60 s
 on 2 cores. Wall time includes starting the worker processes (what a user
-waits for); "cpu s" is the CPU time of the parent and all workers, which
-other jobs on the same cores do not inflate (wall time on an idle 2-core
-machine is about cpu s / workers plus start-up). The load average is printed
-beside the table.
+waits for); "cpu s" is the CPU time of the same runs done one after another
+in this process, which other jobs on the same cores do not inflate (wall time
+on an idle 2-core machine is about cpu s / workers plus worker start-up).
+The load average is printed beside the table.
 
     .venv/bin/python bench/bench_campaign.py                      # both campaigns, 1 and 2 workers
     .venv/bin/python bench/bench_campaign.py --workers 2          # one worker count only
@@ -15,7 +15,6 @@ from __future__ import annotations
 
 import argparse
 import os
-import resource
 import time
 from dataclasses import replace
 
@@ -33,10 +32,14 @@ def campaigns(navigator: str):
     ]
 
 
-def cpu_seconds() -> float:
-    """CPU time of this process and of its finished children (the pool's workers)."""
-    own, kids = resource.getrusage(resource.RUSAGE_SELF), resource.getrusage(resource.RUSAGE_CHILDREN)
-    return own.ru_utime + own.ru_stime + kids.ru_utime + kids.ru_stime
+def serial_cpu(jobs) -> float:
+    """CPU seconds of the campaign run in this process, one run after another
+    (pool workers are children of the forkserver, out of reach of getrusage)."""
+    from bulletnav.experiments.campaign import run_job
+    c0 = time.process_time()
+    for job in jobs:
+        run_job(job)
+    return time.process_time() - c0
 
 
 def main() -> None:
@@ -49,10 +52,11 @@ def main() -> None:
     print("| campaign | workers | runs | wall s | runs/s | cpu s | target s | success % |")
     print("| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: |")
     for name, jobs, target in campaigns(args.navigator):
+        cpu = serial_cpu(jobs)
         for n in workers:
-            t0, c0 = time.perf_counter(), cpu_seconds()
+            t0 = time.perf_counter()
             runs = run_campaign(jobs, workers=n, progress=False)
-            wall, cpu = time.perf_counter() - t0, cpu_seconds() - c0
+            wall = time.perf_counter() - t0
             doc = aggregate(runs)
             print(f"| {name} | {n} | {len(runs)} | {wall:.1f} | {len(runs) / wall:.2f} | {cpu:.1f} | {target:.0f} "
                   f"| {100 * doc['success_rate']:.0f} |", flush=True)
