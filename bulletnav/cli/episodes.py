@@ -161,7 +161,10 @@ def _run(args) -> int:
     if args.record:
         from bulletnav.record import EpisodeRecorder
         path = writable_path(args.record, "--record")
-        recorder = EpisodeRecorder(path, world, opts.robot, args.task, opts.seed)
+        try:
+            recorder = EpisodeRecorder(path, world, opts.robot, args.task, opts.seed)
+        except ValueError as err:
+            raise UserError(f"--record {args.record}: {err}") from None
     run = run_episode(world, args.task, opts, recorder=recorder).run
     if args.json:
         emit_json(run)

@@ -24,7 +24,7 @@ import sys
 import tempfile
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from concurrent.futures.process import BrokenProcessPool
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Callable, Iterator, Sequence
 
@@ -42,9 +42,12 @@ class Job:
 
     @property
     def key(self) -> str:
-        """Identity in a results file: world, task and every option (seed included)."""
+        """Identity in a results file: world (name and content), task and every option
+        (seed included), so an edited world file or another option is run afresh."""
         opts = json.dumps(self.options.as_dict(), sort_keys=True)
-        return f"{self.world.name}/{self.task}/{hashlib.sha1(opts.encode()).hexdigest()[:16]}"
+        content = repr(replace(self.world, source=""))
+        digest = hashlib.sha1(f"{opts}|{content}".encode()).hexdigest()[:16]
+        return f"{self.world.name}/{self.task}/{digest}"
 
 
 def jobs_for(worlds: Sequence[World], options: EpisodeOptions, record_dir: str | Path | None = None,
