@@ -37,6 +37,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from bulletnav.core.geometry import wrap_angle
 from bulletnav.core.interfaces import DIRECTION_STEP, N_DIRECTIONS, N_SECTORS
 from bulletnav.core.representation import direction_index, reactive_range
 
@@ -156,11 +157,16 @@ class ContextTeacher:
         self.side = 0  # +1 keep going left, -1 right, 0 no decision in force
         self.hit_distance = np.inf  # [m] goal distance when the side was decided
         self.previous: int | None = None  # last direction, in the current goal frame
+        self.wound = 0.0  # [rad] world turning of the motion since the side was decided
 
     def choose(self, ranges: np.ndarray, goal_distance: float, turned: float = 0.0) -> int:
         """Output direction index (goal frame); updates the side decision.
         turned [rad]: how far the goal direction turned (ccw) since the last call."""
         k = self._choose(ranges, goal_distance, turned)
+        if self.side and self.previous is not None:
+            self.wound += float(wrap_angle((k - self.previous) * DIRECTION_STEP + turned))
+        if abs(self.wound) >= 2 * np.pi:  # a full circle round the same place: try the other side
+            self.side, self.hit_distance, self.wound = -self.side, float(goal_distance), 0.0
         self.previous = k
         return k
 
@@ -170,7 +176,7 @@ class ContextTeacher:
             if shortfall(need)[0] <= 0:
                 return 0
             k = reactive_choice(need)
-            self.side, self.hit_distance = side_of(k) or 1, float(goal_distance)
+            self.side, self.hit_distance, self.wound = side_of(k) or 1, float(goal_distance), 0.0
             return k
         need = colours(ranges, goal_distance, self.max_range, self.lookahead)
         if shortfall(need)[0] <= 0 and goal_distance < self.hit_distance:

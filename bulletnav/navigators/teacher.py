@@ -70,11 +70,11 @@ class TricycleTeacherNavigator:
     robot_kind = "tricycle"
 
     def __init__(self, config: TricycleTeacherConfig | None = None, speed: float = 0.3,
-                 alpha: float = rep.ALPHA) -> None:
-        if not (speed > 0 and 0 <= alpha < 1):
-            raise ValueError(f"need speed > 0 and 0 <= alpha < 1: {speed}, {alpha}")
+                 alpha: float = rep.ALPHA, dt: float = 0.2) -> None:
+        if not (speed > 0 and 0 <= alpha < 1 and dt > 0):
+            raise ValueError(f"need speed > 0, 0 <= alpha < 1, dt > 0: {speed}, {alpha}, {dt}")
         self.teacher = TricycleTeacher(config)
-        self.speed, self.alpha = float(speed), float(alpha)
+        self.speed, self.alpha, self.dt = float(speed), float(alpha), float(dt)
         self.reset(None)
 
     @property
@@ -85,6 +85,7 @@ class TricycleTeacherNavigator:
         self.teacher.reset()
         self.context = rep.zero_context()
         self._prev_gamma: float | None = None
+        self.steer_estimate = 0.0  # [rad] the wheel angle the servo has reached, by its slew limit
         self.last_inputs = self.last_context = self.last_outputs = None
 
     def decide(self, obs: Observation) -> TricycleCommand:
@@ -96,7 +97,10 @@ class TricycleTeacherNavigator:
             psi = rep.tricycle_context_angle(obs.pose.theta, gamma)
             self.context = rep.next_context(self.context, delta, psi, self.alpha)
         self._prev_gamma = gamma
-        j = self.teacher.choose(obs.ranges, obs.goal_distance, obs.goal_bearing, delta)
+        j = self.teacher.choose(obs.ranges, obs.goal_distance, obs.goal_bearing, delta,
+                                self.steer_estimate, self.speed)
+        slew = self.teacher.config.params.steer_rate * self.dt
+        self.steer_estimate += float(np.clip(STEER_ANGLES[j] - self.steer_estimate, -slew, slew))
         self.last_context = self.context.copy()
         self.last_inputs = np.concatenate([rep.transform_ranges(obs.ranges, obs.goal_distance,
                                                                 self.max_range), self.context])
