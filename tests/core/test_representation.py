@@ -123,3 +123,30 @@ def test_next_context_equation_4():
     c2 = rep.next_context(c1, 0.0, 0.0)
     assert np.allclose(c2, 0.3 * c1 + rep.encode_direction(0.0))
     assert math.isclose(rep.tricycle_context_angle(1.0, 0.25), 0.75)
+
+
+@given(st.floats(-math.pi, math.pi), st.floats(-2, 2), st.floats(-2, 2), st.integers(0, 10_000))
+@settings(max_examples=25, deadline=None)
+def test_rotating_a_world_with_its_goal_leaves_the_inputs_unchanged_raycast(rot, tx, ty, seed):
+    """The same with sonar-D's exact sector minima over boxes and cylinders."""
+    from bulletnav.core.geometry import Shapes2D
+    from bulletnav.core.raycast import sector_min_ranges
+    from bulletnav.core.world import Box, Cylinder, World
+    rng = np.random.default_rng(seed)
+    c, s = math.cos(rot), math.sin(rot)
+    move = lambda p: (c * p[0] - s * p[1] + tx, s * p[0] + c * p[1] + ty)  # noqa: E731
+    boxes = [(tuple(rng.uniform(-2, 2, 2)), tuple(rng.uniform(0.2, 0.8, 2)), float(rng.uniform(-3, 3)))
+             for _ in range(3)]
+    cyls = [(tuple(rng.uniform(-2, 2, 2)), float(rng.uniform(0.1, 0.4))) for _ in range(2)]
+    robot, goal = (0.0, 0.0), tuple(rng.uniform(-3, 3, 2))
+
+    def inputs(f, yaw):
+        w = World("w", (10.0, 10.0),
+                  boxes=tuple(Box(f(b[0]), (*b[1], 0.5), b[2] + yaw) for b in boxes),
+                  cylinders=tuple(Cylinder(f(cc[0]), cc[1], 0.5) for cc in cyls))
+        o, g = f(robot), f(goal)
+        r = sector_min_ranges(Shapes2D.from_world(w), o, math.atan2(g[1] - o[1], g[0] - o[0]))
+        return rep.transform_ranges(r, math.dist(o, g), 1.0)
+
+    a, b = inputs(lambda p: p, 0.0), inputs(move, rot)
+    assert np.allclose(a, b, atol=1e-6)

@@ -125,3 +125,44 @@ def test_sweep_orders():
     assert list(T.sweep_order(-1)[:3]) == [0, 11, 10]
     assert T.side_of(6) == 1 and T.side_of(7) == -1 and T.side_of(0) == 0
     assert T._ABS_STEPS[6] == 6 and T._ABS_STEPS[11] == T._ABS_STEPS[1] == 1
+
+
+# ---- the tricycle teacher ---------------------------------------------------
+
+from bulletnav.core.interfaces import STEER_ANGLES  # noqa: E402
+from bulletnav.core import teacher_tricycle as TT  # noqa: E402
+
+
+def test_arcs_turn_the_right_way_and_the_slew_limit_delays_the_turn():
+    d = np.arange(1, 21) * 0.05
+    fast = TT.arc_poses(STEER_ANGLES, d, 0.4)
+    assert fast[6, -1, 1] > 0 > fast[0, -1, 1] and abs(fast[3, -1, 1]) < 1e-12
+    assert np.isclose(fast[6, -1, 2], 1.0 * np.tan(np.pi / 4) / 0.4)  # heading = d tan(steer) / L
+    slow = TT.arc_poses(STEER_ANGLES, d, 0.4, steer_now=-np.pi / 4, steer_per_metre=np.radians(120) / 0.3)
+    assert slow[6, -1, 2] < fast[6, -1, 2]
+
+
+def test_a_wall_ahead_blocks_the_straight_arc_and_is_steered_round():
+    r = np.full(24, np.inf)
+    r[[22, 23, 0, 1]] = 0.6  # an object dead ahead (goal straight ahead)
+    cfg = TT.TricycleTeacherConfig()
+    free = TT.free_lengths(TT.sonar_points(r, 0.0, cfg.params.sonar_offset, 4), cfg)
+    assert free[3] < cfg.horizon and free[3] == free.min()
+    t = TT.TricycleTeacher()
+    j = t.choose(r, 5.0, 0.0)
+    assert STEER_ANGLES[j] != 0 and t.last_direction != 0
+
+
+def test_open_space_drives_straight_at_the_goal_and_turns_towards_it():
+    t = TT.TricycleTeacher()
+    assert STEER_ANGLES[t.choose(np.full(24, np.inf), 5.0, 0.0)] == 0.0
+    t.reset()
+    assert STEER_ANGLES[t.choose(np.full(24, np.inf), 5.0, np.radians(90))] == np.radians(45)
+    t.reset()
+    assert STEER_ANGLES[t.choose(np.full(24, np.inf), 5.0, np.radians(-20))] < 0
+
+
+def test_tricycle_teacher_is_mirror_symmetric_in_open_space():
+    for b in np.radians([10.0, 35.0, 80.0, 150.0]):
+        a, m = TT.TricycleTeacher(), TT.TricycleTeacher()
+        assert a.choose(np.full(24, np.inf), 4.0, b) == 6 - m.choose(np.full(24, np.inf), 4.0, -b)
