@@ -1,0 +1,62 @@
+"""`bulletnav study surfaces`: the corrugation/specular study (experiments/surfaces.py).
+
+Writes into --out (default out/surfaces): surfaces.json (the same document
+as --json), surfaces.md (table and findings), surfaces-rates.png,
+surfaces-sweeps.png and results.jsonl (one row per run; an interrupted
+study resumes from it). Exit 0 when every run ran (whether or not the
+paper's findings hold: that is the result, reported), 1 when some run
+raised (error rows), 2 on bad input. (`bulletnav sonar study` is sonar-D's
+separate characterisation of the sonar model.)
+"""
+from __future__ import annotations
+
+import sys
+
+from bulletnav.cli.common import (EXIT_FAILURE, EXIT_OK, add_json, add_seed, atomic_write_bytes,
+                                  atomic_write_text, emit_json, positive_int)
+
+STUDY_NAVIGATORS = ("context", "teacher", "goal", "potential", "vfh")
+
+
+def register(sub) -> None:
+    study = sub.add_parser("study", help="studies: surfaces (corrugated vs smooth sonar effects)")
+    ssub = study.add_subparsers(dest="study_command", metavar="STUDY", parser_class=type(study))
+    ssub.required = True
+    p = ssub.add_parser("surfaces", help="lab worlds with corrugated, smooth and mixed surfaces, "
+                        "critical angle and beam half-angle swept")
+    p.add_argument("--out", metavar="DIR", default="out/surfaces", help="output folder (default out/surfaces)")
+    p.add_argument("--quick", action="store_true", help="reduced: first lab world, 2 tasks (for CI)")
+    p.add_argument("--workers", type=positive_int, default=None, metavar="N",
+                   help="worker processes (default: all cores)")
+    p.add_argument("--navigator", choices=STUDY_NAVIGATORS, default="context",
+                   help="tricycle navigator (default context: the shipped 36-18-7 net)")
+    p.add_argument("--dynamics", choices=("kinematic", "bullet"), default="kinematic",
+                   help="tricycle dynamics (default kinematic: only the sonar differs between conditions)")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar on stderr")
+    add_seed(p)
+    add_json(p)
+    p.set_defaults(func=_surfaces)
+
+
+def _surfaces(args) -> int:
+    from dataclasses import replace
+    from bulletnav.cli.episodes import output_dir
+    from bulletnav.experiments.surfaces import BASE, markdown, run_study
+    from bulletnav.plots.surfaces import render_rates, render_sweeps
+    out = output_dir(args.out, "--out")
+    base = replace(BASE, navigator=args.navigator, dynamics=args.dynamics, seed=args.seed)
+    doc = run_study(base, quick=args.quick, workers=args.workers, results=out / "results.jsonl",
+                    progress=not args.no_progress)
+    text = markdown(doc)
+    from bulletnav.cli.common import _clean
+    import json
+    atomic_write_text(out / "surfaces.json", json.dumps(_clean(doc), sort_keys=True, indent=2) + "\n")
+    atomic_write_text(out / "surfaces.md", "# Surfaces study\n\n" + text)
+    atomic_write_bytes(out / "surfaces-rates.png", render_rates(doc["conditions"]))
+    atomic_write_bytes(out / "surfaces-sweeps.png", render_sweeps(doc["conditions"]))
+    print(text + f"\nwritten: {out}/surfaces.json, surfaces.md, surfaces-rates.png, surfaces-sweeps.png",
+          file=sys.stderr if args.json else sys.stdout)
+    if args.json:
+        emit_json(doc)
+    errors = sum(r["errors"] for r in doc["conditions"])
+    return EXIT_FAILURE if errors else EXIT_OK

@@ -1,0 +1,80 @@
+"""Pictures of the surfaces study (experiments/surfaces.py).
+
+render_rates(rows) -> PNG: success / collision / failure per condition
+(stacked bars), with the narrowest gap passed and the share of direct gaps
+passed beside them.
+render_sweeps(rows) -> PNG: the two sweeps (beam half-angle on corrugated
+objects, critical angle on smooth ones): rates and the missed / phantom
+sector fractions against the swept angle.
+"""
+from __future__ import annotations
+
+import io
+
+import matplotlib.pyplot as plt
+import numpy as np
+
+OUTCOME_COLOUR = {"success": "#3a9d5d", "collision": "#d64541", "failure": "#9e9e9e"}
+
+
+def _png(fig) -> bytes:
+    buf = io.BytesIO()
+    fig.tight_layout()
+    fig.savefig(buf, format="png")
+    plt.close(fig)
+    return buf.getvalue()
+
+
+def _val(v) -> float:
+    return np.nan if v is None else float(v)
+
+
+def render_rates(rows: list[dict], title: str = "", dpi: int = 110) -> bytes:
+    labels = [r["label"] for r in rows]
+    y = np.arange(len(rows))
+    fig, (ax, bx) = plt.subplots(1, 2, figsize=(12, 0.5 * len(rows) + 1.8), dpi=dpi,
+                                 gridspec_kw={"width_ratios": [3, 2]}, sharey=True)
+    left = np.zeros(len(rows))
+    for outcome, colour in OUTCOME_COLOUR.items():
+        v = np.array([_val(r[f"{outcome}_rate"]) for r in rows])
+        ax.barh(y, v, left=left, color=colour, label=outcome)
+        left += np.nan_to_num(v)
+    ax.set_yticks(y, labels)
+    ax.invert_yaxis()
+    ax.set_xlim(0, 1)
+    ax.set_xlabel("share of runs")
+    ax.legend(loc="lower right", fontsize=8)
+    ax.set_title(title or "lab worlds: outcome by sonar condition", fontsize=10)
+    bx.barh(y - 0.2, [_val(r["narrowest_gap_passed"]) for r in rows], height=0.4, color="#5b7db1",
+            label="narrowest gap passed [m]")
+    bx.barh(y + 0.2, [_val(r["direct_gap_pass_rate"]) for r in rows], height=0.4, color="#e0a030",
+            label="direct gaps passed (share)")
+    bx.set_xlabel("m / share")
+    bx.legend(loc="lower right", fontsize=8)
+    bx.grid(True, axis="x", lw=0.4, alpha=0.5)
+    return _png(fig)
+
+
+def _sweep(ax, rows: list[dict], key: str, xlabel: str) -> None:
+    pts = sorted((r[key], r) for r in rows)
+    x = [p[0] for p in pts]
+    for name, colour, style in (("success_rate", OUTCOME_COLOUR["success"], "-o"),
+                                ("collision_rate", OUTCOME_COLOUR["collision"], "-o"),
+                                ("missed_fraction", "#7b4fa0", "--s"),
+                                ("phantom_fraction", "#e0a030", "--s")):
+        ax.plot(x, [_val(p[1][name]) for p in pts], style, color=colour, label=name.replace("_", " "))
+    ax.set_xlabel(xlabel)
+    ax.set_ylim(-0.02, 1.02)
+    ax.grid(True, lw=0.4, alpha=0.5)
+    ax.legend(fontsize=8)
+
+
+def render_sweeps(rows: list[dict], dpi: int = 110) -> bytes:
+    fig, (ax, bx) = plt.subplots(1, 2, figsize=(11, 4), dpi=dpi)
+    _sweep(ax, [r for r in rows if r["sweep"] == "half_angle"], "half_angle_deg",
+           "beam half-angle [deg] (every object corrugated)")
+    ax.set_title("corrugated: a wider beam hears objects in more sectors", fontsize=10)
+    _sweep(bx, [r for r in rows if r["sweep"] == "critical_angle"], "critical_angle_deg",
+           "critical angle [deg] (every object smooth)")
+    bx.set_title("smooth: a smaller critical angle loses more echoes", fontsize=10)
+    return _png(fig)
