@@ -73,10 +73,16 @@ ROWS = {
           RowSpec("12 hidden", replace(REACTIVE, variant="reactive-h12"), "bench", "12 hidden")],
     "4": [RowSpec("reactive (RPROP)", REACTIVE, "bench", "reactive (RPROP)"),
           RowSpec("context sensitive (RPROP)", POINT, "bench", "context sensitive (RPROP)"),
-          RowSpec("teacher (rules)", replace(POINT, navigator="teacher"), "bench")],
+          RowSpec("teacher (rules)", replace(POINT, navigator="teacher"), "bench"),
+          # classical baselines on the same sonar (navigators/classical.py, issue 9)
+          RowSpec("VFH", replace(POINT, navigator="vfh"), "bench"),
+          RowSpec("potential field", replace(POINT, navigator="potential"), "bench"),
+          RowSpec("straight to goal", replace(POINT, navigator="goal"), "bench")],
     "5": [RowSpec("simulation", SIMULATION, "sim", "simulation"),
           RowSpec("experiment", EXPERIMENT, "lab", "experiment"),
-          RowSpec("teacher, simulation", replace(SIMULATION, navigator="teacher"), "sim")],
+          RowSpec("teacher, simulation", replace(SIMULATION, navigator="teacher"), "sim"),
+          RowSpec("VFH, simulation", replace(SIMULATION, navigator="vfh"), "sim"),
+          RowSpec("VFH, experiment", replace(EXPERIMENT, navigator="vfh"), "lab")],
 }
 QUICK_WORLDS, QUICK_TASKS = 2, 3
 

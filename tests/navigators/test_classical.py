@@ -172,3 +172,21 @@ def test_potential_field_is_trapped_in_front_of_a_wide_box():
     # the goal almost straight behind a 1.6 m wide box: attraction and repulsion
     # balance in front of it (the local minimum of section 1 of the paper)
     assert drive("potential", "point") == "failure"
+
+
+def test_classical_navigators_run_in_episodes_and_eval(tmp_path, capfd):
+    import json
+
+    from bulletnav.cli import main
+    from bulletnav.core.worldfile import dump_world
+    from bulletnav.experiments.episode import EpisodeOptions, run_episode
+    run = run_episode(WORLD, 0, EpisodeOptions(navigator="vfh", robot="tricycle", dynamics="kinematic",
+                                               sonar="ideal", pose="truth")).run
+    assert run["outcome"] == "success" and run["navigator"] == "vfh"
+    path = tmp_path / "one-box.toml"
+    path.write_text(dump_world(WORLD))
+    code = main(["eval", str(path), "--navigator", "vfh", "--robot", "point", "--sonar", "ideal",
+                 "--workers", "1", "--no-progress", "--json"])
+    doc = json.loads(capfd.readouterr().out)
+    assert code == 0 and doc["runs"] == 1 and doc["success_rate"] == 1.0
+    assert doc["options"]["navigator"] == "vfh" and doc["options"]["step"] == 0.2
