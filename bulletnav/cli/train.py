@@ -1,5 +1,6 @@
 """`bulletnav train --net reactive|context|tricycle --algo rprop|bpepoch|bpstoch
-[--hidden H] --epochs N --seed S [--data FILE.npz] --out FILE [--json]`.
+[--hidden H] --epochs N --seed S [--data FILE.npz | --size N] [--aggregate K]
+--out FILE [--json]`.
 
 Trains one net and writes one weights file (safetensors: the weights plus a
 JSON metadata document holding the exact command that reproduces the file)
@@ -30,6 +31,12 @@ def register(sub) -> None:
     p.add_argument("--data", metavar="FILE.npz", default=None,
                    help="dataset from `bulletnav data` (default: generated from --seed)")
     p.add_argument("--out", required=True, metavar="FILE", help="weights file to write (.safetensors)")
+    p.add_argument("--size", type=nonneg_int, default=0, metavar="N",
+                   help="generated dataset: situations (reactive) or trajectories before mirroring "
+                        "(default 0 = the paper's 280 / 30 / 47)")
+    p.add_argument("--aggregate", type=nonneg_int, default=0, metavar="K",
+                   help="K rounds of dataset aggregation: run the net, let the teacher label the "
+                        "states it visits, add them, retrain; success rate after each round")
     p.add_argument("--impl", choices=("lean", "torch"), default="lean",
                    help="lean loop (default) or the stock torch.optim loop")
     p.add_argument("--timings", action="store_true", help="put the training time in the JSON")
@@ -45,12 +52,16 @@ def _train(args) -> int:
     if args.hidden is not None and args.hidden > 1024:
         raise UserError(f"--hidden {args.hidden}: at most 1024")
     out = writable_path(args.out, "--out")
+    if args.data and args.size:
+        raise UserError("--size: only for the generated dataset, not with --data")
     req = TrainRequest(args.net, args.algo, args.epochs, args.seed, args.hidden or 0,
-                       args.data or "", args.impl)
+                       args.data or "", args.impl, args.aggregate, args.size)
     start = time.perf_counter()
-    net, result, ts = train_request(req, args.out)
+    net, result, ts = train_request(req, args.out, progress=_report_round)
     save_weights(out, net)
     doc = _summary(net.meta, net.spec, str(out))
+    if "aggregation" in net.meta:
+        doc["aggregation"] = net.meta["aggregation"]
     if args.timings:
         doc["seconds"] = round(time.perf_counter() - start, 3)
         doc["train_seconds"] = round(result.seconds, 3)
@@ -62,6 +73,11 @@ def _train(args) -> int:
               f"{ts.patterns} patterns: avg {e['avg_error_pct']:.2f} %, worst {e['worst_error_pct']:.2f} % "
               f"-> {out}", file=sys.stdout)
     return 0
+
+
+def _report_round(h: dict) -> None:
+    print(f"round {h['round']}: {h['patterns']} patterns, {h['runs']} runs: success "
+          f"{100 * h['success_rate']:.0f} %, collision {100 * h['collision_rate']:.0f} %", file=sys.stderr)
 
 
 def _summary(meta: dict, spec, out: str) -> dict:

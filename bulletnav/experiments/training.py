@@ -29,11 +29,13 @@ class TrainRequest:
     hidden: int = 0  # 0 = the paper's (6 reactive, 18 context and tricycle)
     data: str = ""  # .npz file; "" = generated from the seed
     impl: str = "lean"
+    aggregate: int = 0  # rounds of dataset aggregation (experiments/aggregate.py)
+    size: int = 0  # generated dataset size (situations or trajectories); 0 = the paper's
 
     def __post_init__(self) -> None:
         NetSpec(self.net, self.hidden or DEFAULT_HIDDEN.get(self.net, 1))  # checks the kind
-        if self.seed < 0 or self.epochs < 0 or self.hidden < 0:
-            raise ValueError("seed, epochs and hidden must be >= 0")
+        if min(self.seed, self.epochs, self.hidden, self.aggregate, self.size) < 0:
+            raise ValueError("seed, epochs, hidden, aggregate and size must be >= 0")
 
     @property
     def spec(self) -> NetSpec:
@@ -45,8 +47,12 @@ class TrainRequest:
                 "--epochs", str(self.epochs), "--seed", str(self.seed)]
         if self.data:
             args += ["--data", self.data]
+        if self.size:
+            args += ["--size", str(self.size)]
         if self.impl != "lean":
             args += ["--impl", self.impl]
+        if self.aggregate:
+            args += ["--aggregate", str(self.aggregate)]
         return args + ["--out", out]
 
 
@@ -69,17 +75,27 @@ def default_training_set(kind: str, seed: int, size: int = 0) -> TrainingSet:
 
 
 def training_set(req: TrainRequest) -> TrainingSet:
-    return load_npz(req.data, req.net) if req.data else default_training_set(req.net, req.seed)
+    if req.data:
+        return load_npz(req.data, req.net)
+    return default_training_set(req.net, req.seed, req.size)
 
 
-def train_request(req: TrainRequest, out: str) -> tuple[NetWeights, object, TrainingSet]:
-    """Train as `req` says; the returned net carries its full metadata."""
+def train_request(req: TrainRequest, out: str, progress=None) -> tuple[NetWeights, object, TrainingSet]:
+    """Train as `req` says; the returned net carries its full metadata.
+    progress(round summary) is called after each aggregation round."""
     from bulletnav.nets.train import TrainConfig, train
 
-    ts = training_set(req)
-    result = train(initial_net(req.net, req.spec.hidden, req.seed), ts.inputs, ts.targets,
-                   TrainConfig(req.algo, req.epochs, impl=req.impl))
+    history = None
+    if req.aggregate:
+        from bulletnav.experiments.aggregate import aggregate_train
+        result, ts, history = aggregate_train(req, req.aggregate, progress)
+    else:
+        ts = training_set(req)
+        result = train(initial_net(req.net, req.spec.hidden, req.seed), ts.inputs, ts.targets,
+                       TrainConfig(req.algo, req.epochs, impl=req.impl))
     meta = metadata(req, ts, result.errors.as_dict(), out)
+    if history is not None:
+        meta["aggregation"] = history
     return NetWeights(result.net.spec, result.net.w1, result.net.b1, result.net.w2, result.net.b2,
                       meta=meta), result, ts
 
