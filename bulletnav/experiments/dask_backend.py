@@ -8,11 +8,12 @@ run_campaign puts rows back in job order whatever order they finish in.
 
 Faults: a job that raises already comes back from run_job as an error row. A
 job whose worker process dies is re-run by dask on another worker up to
-`distributed.scheduler.allowed-failures` times (a worker that died of
-something else does not cost a run); when dask gives up (KilledWorker) the
-job becomes the same error row the local pool writes, "worker process died",
-and the other jobs go on. `--workers` does not apply: the cluster has the
-workers it has.
+`distributed.scheduler.allowed-failures` times. dask blames every job that was
+on the dying worker, so when it gives up (KilledWorker) the job is a suspect,
+as in the local pool: once the others are done it is run again alone, and
+only if it kills its worker again is it the error row the local pool writes,
+"worker process died"; the other jobs go on. `--workers` does not apply: the
+cluster has the workers it has.
 
 dask is imported only here and only when --scheduler is given, so the package
 works without it; a missing dask or an unreachable scheduler is a one-line
@@ -53,21 +54,30 @@ class DaskExecutor:
                  ) -> Iterator[tuple[Job, dict]]:
         """Yield (job, row) as jobs finish; the client is closed at the end."""
         from distributed import as_completed
+        suspects = []
         try:
             futures = self.client.map(fn, list(jobs), pure=False)  # pure=False: never cached
             owner = {fut.key: job for fut, job in zip(futures, jobs)}
             for fut in as_completed(futures, loop=self.client.loop):
-                yield owner[fut.key], _row(fut, owner[fut.key])
+                row = _row(fut, owner[fut.key])
+                if row is None:
+                    suspects.append(owner[fut.key])
+                else:
+                    yield owner[fut.key], row
+            for job in suspects:  # alone on the cluster now: a second death is its own
+                row = _row(self.client.submit(fn, job, pure=False), job)
+                yield job, row or error_row(job, "worker process died")
         finally:
             self.client.close()
 
 
-def _row(fut, job: Job) -> dict:
-    """The job's row; a lost worker or a failure outside run_job becomes an error row."""
+def _row(fut, job: Job) -> dict | None:
+    """The job's row; None when its worker died (KilledWorker); other failures outside
+    run_job (e.g. a job the worker could not unpickle) become an error row."""
     from distributed import KilledWorker
     try:
         return fut.result()
     except KilledWorker:
-        return error_row(job, "worker process died")
-    except Exception as err:  # e.g. a job the worker could not unpickle
+        return None
+    except Exception as err:
         return error_row(job, f"{type(err).__name__}: {err}")

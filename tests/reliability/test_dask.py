@@ -22,9 +22,9 @@ TRIO = World("trio", (4.0, 3.0), boxes=(Box((2.0, 1.5), (0.4, 0.8, 0.6)),),
 
 @pytest.fixture(scope="module")
 def scheduler():
-    """One light in-process worker thread on 127.0.0.1 over TCP, no dashboard."""
+    """One light in-process worker thread on 127.0.0.1 over TCP (HTTP on a free port)."""
     cluster = distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=False,
-                                       dashboard_address=None, protocol="tcp", host="127.0.0.1")
+                                       dashboard_address=":0", protocol="tcp", host="127.0.0.1")
     yield cluster.scheduler_address
     cluster.close()
 
@@ -74,3 +74,29 @@ def test_unreachable_scheduler_is_one_line_exit_2(world, tmp_path, monkeypatch, 
     assert code == 2 and out == ""
     assert "--scheduler tcp://127.0.0.1:9" in one_error_line(err)
     assert not results.exists()
+
+
+def killing_job(job):
+    """Kill the dask worker process running task 1 (SIGKILL: no exception, no result)."""
+    import os
+    import signal
+    from bulletnav.experiments.campaign import run_job
+    if job.task == 1:
+        os.kill(os.getpid(), signal.SIGKILL)
+    return run_job(job)
+
+
+def test_dead_dask_worker_is_an_error_row_others_kept():
+    """With allowed-failures 0 dask gives up on the first death (KilledWorker) and blames
+    every job on that worker; re-run alone, only the killer dies again: its row is 'worker
+    process died' with world, task and seed, the others are the local pool's rows."""
+    import dask
+    jobs = jobs_for([TRIO], EpisodeOptions(navigator="teacher", robot="point", sonar="ideal", seed=2))
+    with dask.config.set({"distributed.scheduler.allowed-failures": 0}):
+        with distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=True,
+                                      dashboard_address=":0", protocol="tcp", host="127.0.0.1") as cl:
+            rows = run_campaign(jobs, progress=False, scheduler=cl.scheduler_address, fn=killing_job)
+    assert rows[1] == {"world": "trio", "task": 1, "seed": 2, "outcome": "error",
+                       "error": "worker process died"}
+    local = run_campaign(jobs, workers=1, progress=False)
+    assert [rows[0], rows[2]] == [local[0], local[2]]
