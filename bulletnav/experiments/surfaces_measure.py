@@ -31,7 +31,7 @@ from bulletnav.core.raycast import sector_min_ranges, taller_than
 from bulletnav.core.world import World
 from bulletnav.core.worldgen_geom import object_gap, segment_object_distance, segments_cross
 
-MAX_GATE = 2.5  # [m] wider openings are open floor, not gaps
+MAX_GATE = 1.6  # [m] the lab's designed gaps were 1-1.6 m wide (section 6); wider is open floor
 R_X = 1.5  # [m] the tricycle net's maximum reactive range (section 6)
 MISS_MARGIN = 0.3  # [m] a reading this much beyond the true range counts as a miss
 SONAR_RANGE = 3.0  # [m] the sonar's listening range

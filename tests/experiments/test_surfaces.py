@@ -18,7 +18,7 @@ GATE = World("gate", (6.0, 4.0), boxes=(Box((3.0, 0.75), (0.5, 1.5, 0.6)), Box((
 def test_gates_are_object_pairs_without_a_third_object_between():
     gaps = sorted(round(g, 3) for _, _, g in gates(GATE))
     assert gaps[0] == pytest.approx(1.0)  # the two boxes
-    assert all(g <= 2.5 for g in gaps)
+    assert all(g <= 1.6 for g in gaps)
 
 
 def test_path_through_the_gap_passes_it_path_round_refuses_it():
