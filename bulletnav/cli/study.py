@@ -12,8 +12,8 @@ from __future__ import annotations
 
 import sys
 
-from bulletnav.cli.common import (EXIT_FAILURE, EXIT_OK, add_json, add_seed, atomic_write_bytes,
-                                  atomic_write_text, emit_json, positive_int)
+from bulletnav.cli.common import (EXIT_FAILURE, EXIT_OK, add_json, add_scheduler, add_seed,
+                                  atomic_write_bytes, atomic_write_text, emit_json, positive_int)
 
 STUDY_NAVIGATORS = ("context", "teacher", "goal", "potential", "vfh")
 
@@ -33,6 +33,7 @@ def register(sub) -> None:
     p.add_argument("--dynamics", choices=("kinematic", "bullet"), default="kinematic",
                    help="tricycle dynamics (default kinematic: only the sonar differs between conditions)")
     p.add_argument("--no-progress", action="store_true", help="no progress bar on stderr")
+    add_scheduler(p)
     add_seed(p)
     add_json(p)
     p.set_defaults(func=_surfaces)
@@ -46,7 +47,7 @@ def _surfaces(args) -> int:
     out = output_dir(args.out, "--out")
     base = replace(BASE, navigator=args.navigator, dynamics=args.dynamics, seed=args.seed)
     doc = run_study(base, quick=args.quick, workers=args.workers, results=out / "results.jsonl",
-                    progress=not args.no_progress)
+                    progress=not args.no_progress, scheduler=args.scheduler)
     text = markdown(doc)
     from bulletnav.cli.common import _clean
     import json

@@ -112,13 +112,14 @@ def condition_row(cond: Condition, runs: list[dict]) -> dict:
 
 
 def run_study(base: EpisodeOptions = BASE, quick: bool = False, workers: int | None = None,
-              results: str | Path | None = None, progress: bool = True) -> dict:
+              results: str | Path | None = None, progress: bool = True,
+              scheduler: str | None = None) -> dict:
     """Every condition over the lab worlds; {"conditions": [rows], "findings": {...}, ...}."""
     from bulletnav.experiments.paper import shipped_worlds
     worlds = shipped_worlds("lab")[:1 if quick else None]
     tagged = study_jobs(worlds, base.resolved(), quick)
     runs = run_campaign([j for _, j in tagged], workers, results, progress, "surfaces",
-                        fn=run_surface_job)
+                        fn=run_surface_job, scheduler=scheduler)
     rows = [condition_row(cond, [r for (c, _), r in zip(tagged, runs) if c == k])
             for k, cond in enumerate(CONDITIONS)]
     by_run = [{**r, "condition": CONDITIONS[c].label} for (c, _), r in zip(tagged, runs)]

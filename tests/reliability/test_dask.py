@@ -65,15 +65,35 @@ def test_missing_dask_is_one_line_exit_2(world, tmp_path, monkeypatch, capfd):
     assert not results.exists()
 
 
-def test_unreachable_scheduler_is_one_line_exit_2(world, tmp_path, monkeypatch, capfd):
+@pytest.mark.parametrize("command", ["paper", "study"])
+def test_unreachable_scheduler_is_one_line_exit_2(command, tmp_path, monkeypatch, capfd):
+    """--scheduler reaches the campaign from paper and study too: the connection is tried
+    before the results file is opened."""
     monkeypatch.setattr(dask_backend, "CONNECT_TIMEOUT", 1.0)
-    results = tmp_path / "r.jsonl"
-    code = cli(["paper", "--table", "2", "--quick", "--scheduler", "tcp://127.0.0.1:9",
-                "--results", results, "--no-progress", "--json"])
+    if command == "paper":
+        results = tmp_path / "r.jsonl"
+        argv = ["paper", "--table", "2", "--quick", "--results", results]
+    else:
+        results = tmp_path / "s" / "results.jsonl"
+        argv = ["study", "surfaces", "--quick", "--out", tmp_path / "s"]
+    code = cli([*argv, "--scheduler", "tcp://127.0.0.1:9", "--no-progress", "--json"])
     out, err = capfd.readouterr()
     assert code == 2 and out == ""
     assert "--scheduler tcp://127.0.0.1:9" in one_error_line(err)
     assert not results.exists()
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("argv", [["paper", "--table", "2", "--quick"],
+                                  ["study", "surfaces", "--quick"]])
+def test_paper_and_study_on_dask_equal_local(argv, scheduler, tmp_path, capfd):
+    """The full-size check of the same (about a minute each on 2 busy cores)."""
+    outs = []
+    for extra in (["--workers", "2"], ["--scheduler", scheduler]):
+        out = ["--out", tmp_path / extra[0]] if argv[0] == "study" else []
+        assert cli([*argv, *extra, *out, "--no-progress", "--json"]) == 0
+        outs.append(capfd.readouterr().out)
+    assert outs[0] == outs[1]
 
 
 def killing_job(job):
