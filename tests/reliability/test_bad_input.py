@@ -51,13 +51,15 @@ BAD_WORLDS = {
 
 
 @pytest.mark.parametrize("kind", sorted(BAD_WORLDS))
-@pytest.mark.parametrize("command", ["run", "eval"])
+@pytest.mark.parametrize("command", ["run", "eval", "flow"])
 def test_bad_world_file(kind, command, tmp_path, capfd):
     path = tmp_path / "bad.toml"
     path.write_bytes(BAD_WORLDS[kind])
-    results = tmp_path / "r.jsonl"
-    extra = ["--results", results, "--workers", "1", "--no-progress"] if command == "eval" else []
-    assert_bad([command, path, *POINT_TEACHER, *extra, "--json"], capfd, results, mention=str(path))
+    out = tmp_path / ("r.jsonl" if command == "eval" else "f.png")
+    extra = {"run": [*POINT_TEACHER, "--json"],
+             "eval": [*POINT_TEACHER, "--results", out, "--workers", "1", "--no-progress", "--json"],
+             "flow": ["--goal", "3.5", "1.6", "--out", out]}[command]
+    assert_bad([command, path, *extra], capfd, out, mention=str(path))
 
 
 def test_missing_world_file(tmp_path, capfd):
@@ -145,6 +147,14 @@ def test_bad_weights(kind, world, tmp_path, capfd):
                 "--json"], capfd, record, mention="--model")
 
 
+@pytest.mark.parametrize("kind", ["garbage", "truncated", "wrong_navigator"])
+def test_bad_weights_in_flow(kind, world, tmp_path, capfd):
+    path, _ = _weights(tmp_path)[kind]
+    out = tmp_path / "f.png"
+    assert_bad(["flow", world, "--navigator", "reactive", "--goal", "3.5", "1.6", "--model", path,
+                "--out", out], capfd, out, mention="--model")
+
+
 def test_bad_weights_in_eval_and_lab_are_caught_before_the_campaign(world, tmp_path, capfd):
     path, nav = _weights(tmp_path)["truncated"]
     results = tmp_path / "r.jsonl"
@@ -211,6 +221,11 @@ def _option_cases(world: str, tmp: Path) -> list[tuple[list, str]]:
         (["sonar", "study", "--trials", "0", "--out", tmp / "s"], "--trials"),
         (["world", "random", "--objects", "-1", "--out", tmp / "w.toml"], "--objects"),
         (["world", "random", "--seed", "nan", "--out", tmp / "w.toml"], "--seed"),
+        (["study", "surfaces", "--workers", "0", "--out", tmp / "st"], "--workers"),
+        (["study", "surfaces", "--navigator", "nope", "--out", tmp / "st"], "--navigator"),
+        (["flow", world, "--goal", "3.5", "nan", "--out", tmp / "f.png"], "--goal"),
+        (["flow", world, "--goal", "3.5", "1.6", "--spacing", "-0.2", "--out", tmp / "f.png"],
+         "--spacing"),
     ]
 
 
@@ -239,6 +254,8 @@ def _output_cases(world: str, tmp: Path) -> list[tuple[list, str]]:
         (["world", "random", "--out", missing / "w.toml"], "--out"),
         (["world", "show", world, "--out", f"{UNWRITABLE}/w.png"], "--out"),
         (["sonar", "study", "--trials", "1", "--out", UNWRITABLE], "--out"),
+        (["study", "surfaces", "--quick", "--out", UNWRITABLE], "--out"),
+        (["flow", world, "--goal", "3.5", "1.6", "--out", missing / "f.png"], "--out"),
     ]
 
 
