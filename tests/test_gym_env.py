@@ -94,3 +94,9 @@ def test_bad_action_and_step_before_reset():
         env.step(7)
     with pytest.raises(ValueError):
         SonarNavEnv(robot="hovercraft")
+
+
+def test_make_by_module_path_without_importing_first():
+    env = gymnasium.make("bulletnav.gym_env:bulletnav/SonarNav-v0", robot="tricycle")
+    assert env.action_space.n == 7
+    env.close()

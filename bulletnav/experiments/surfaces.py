@@ -18,8 +18,8 @@ dynamics and true pose, so that the only thing changing between conditions
 is what the sonar hears (--dynamics bullet for the PyBullet robot).
 Each run adds the gap and perception measures of surfaces_measure.py; each
 condition reports success / collision / failure rates, the narrowest gap
-passed, the share of direct gaps passed, and the missed / phantom sector
-fractions. `findings()` checks the paper's two claims against them.
+passed, the share of direct gaps passed (all, and the narrow ones up to
+NARROW_GAP = 1.25 m), and the missed / phantom sector fractions. `findings()` checks the paper's two claims against them.
 --quick: the first world, its first 2 tasks (16 runs), for tests and CI.
 """
 from __future__ import annotations
@@ -56,6 +56,7 @@ CONDITIONS = (
 )
 BASE = EpisodeOptions(navigator="context", robot="tricycle", dynamics="kinematic", pose="truth")
 QUICK_TASKS = 2
+NARROW_GAP = 1.25  # [m] "in a dozen cases it passed through gaps measuring up to 1.25 m" (section 6)
 
 
 def resurfaced(world: World, cond: Condition, index: int) -> World:
@@ -101,12 +102,16 @@ def condition_row(cond: Condition, runs: list[dict]) -> dict:
     passed = [g for r in ok for g in r["gaps_passed"]]
     direct = sum(len(r["direct_gaps"]) for r in ok)
     direct_passed = sum(len(r["direct_gaps_passed"]) for r in ok)
+    narrow = sum(g <= NARROW_GAP for r in ok for g in r["direct_gaps"])
+    narrow_passed = sum(g <= NARROW_GAP for r in ok for g in r["direct_gaps_passed"])
     tot = {k: sum(r[f"sectors_{k}"] for r in ok) for k in ("missed", "occupied", "phantom", "free")}
     return {**summ, "label": cond.label, "surfaces": cond.surfaces, "sonar": cond.sonar,
             "half_angle_deg": cond.half_angle, "critical_angle_deg": cond.critical_angle,
             "sweep": cond.sweep, "narrowest_gap_passed": min(passed) if passed else None,
             "gaps_passed": len(passed), "direct_gaps": direct, "direct_gaps_passed": direct_passed,
             "direct_gap_pass_rate": rate(direct_passed, direct),
+            "narrow_direct_gaps": narrow, "narrow_direct_gaps_passed": narrow_passed,
+            "narrow_gap_pass_rate": rate(narrow_passed, narrow),
             "missed_fraction": rate(tot["missed"], tot["occupied"]),
             "phantom_fraction": rate(tot["phantom"], tot["free"])}
 
@@ -142,7 +147,7 @@ def findings(rows: list[dict]) -> dict:
     wide, narrow = _row(rows, "corrugated, half-angle 20"), _row(rows, "corrugated, half-angle 5")
     crit10 = _row(rows, "smooth, critical 10")
     wider = _gt(corr["phantom_fraction"], ideal["phantom_fraction"])
-    refused = _gt(ideal["direct_gap_pass_rate"], corr["direct_gap_pass_rate"])
+    refused = _gt(ideal["narrow_gap_pass_rate"], corr["narrow_gap_pass_rate"])
     beam = _gt(wide["phantom_fraction"], narrow["phantom_fraction"])
     missed = _gt(smooth["missed_fraction"], corr["missed_fraction"])
     hit = _gt(smooth["collision_rate"], corr["collision_rate"])
@@ -152,6 +157,8 @@ def findings(rows: list[dict]) -> dict:
                                   "phantom_ideal": ideal["phantom_fraction"], "phantom_grows_with_beam": bool(beam),
                                   "direct_gap_pass_rate_corrugated": corr["direct_gap_pass_rate"],
                                   "direct_gap_pass_rate_ideal": ideal["direct_gap_pass_rate"],
+                                  "narrow_gap_pass_rate_corrugated": corr["narrow_gap_pass_rate"],
+                                  "narrow_gap_pass_rate_ideal": ideal["narrow_gap_pass_rate"],
                                   "narrowest_gap_corrugated": corr["narrowest_gap_passed"],
                                   "narrowest_gap_ideal": ideal["narrowest_gap_passed"]},
         "smooth_missed_and_hit": {"holds": bool(missed and hit), "missed_smooth": smooth["missed_fraction"],
@@ -171,20 +178,21 @@ def _f(v, pct: bool = False) -> str:
 def markdown(doc: dict) -> str:
     """The study's table and findings as markdown."""
     lines = ["| condition | runs | success % | collision % | failure % | narrowest gap passed [m] | "
-             "direct gaps passed | missed sectors % | phantom sectors % |",
-             "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |"]
+             "direct gaps passed | narrow (<= 1.25 m) passed | missed sectors % | phantom sectors % |",
+             "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |"]
     for r in doc["conditions"]:
         errors = f" ({r['errors']} errors)" if r.get("errors") else ""
         lines.append(f"| {r['label']}{errors} | {r['runs']} | {_f(r['success_rate'], True)} | "
                      f"{_f(r['collision_rate'], True)} | {_f(r['failure_rate'], True)} | "
                      f"{_f(r['narrowest_gap_passed'])} | {r['direct_gaps_passed']}/{r['direct_gaps']} | "
+                     f"{r['narrow_direct_gaps_passed']}/{r['narrow_direct_gaps']} | "
                      f"{_f(r['missed_fraction'], True)} | {_f(r['phantom_fraction'], True)} |")
     w, s = doc["findings"]["corrugated_look_wider"], doc["findings"]["smooth_missed_and_hit"]
     lines += ["", f"- Corrugated objects look too wide, so narrow gaps are refused: "
               f"**{'holds' if w['holds'] else 'does not hold'}** here (phantom sectors "
-              f"{_f(w['phantom_corrugated'], True)}% vs {_f(w['phantom_ideal'], True)}% ideal; direct gaps "
-              f"passed {_f(w['direct_gap_pass_rate_corrugated'], True)}% vs "
-              f"{_f(w['direct_gap_pass_rate_ideal'], True)}% ideal; narrowest gap passed "
+              f"{_f(w['phantom_corrugated'], True)}% vs {_f(w['phantom_ideal'], True)}% ideal; narrow direct "
+              f"gaps passed {_f(w['narrow_gap_pass_rate_corrugated'], True)}% vs "
+              f"{_f(w['narrow_gap_pass_rate_ideal'], True)}% ideal; narrowest gap passed "
               f"{_f(w['narrowest_gap_corrugated'])} m vs {_f(w['narrowest_gap_ideal'])} m ideal; "
               f"phantoms grow with the beam: {'yes' if w['phantom_grows_with_beam'] else 'no'}).",
               f"- Smooth objects at an angle are missed and hit: "

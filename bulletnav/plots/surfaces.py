@@ -1,8 +1,8 @@
 """Pictures of the surfaces study (experiments/surfaces.py).
 
 render_rates(rows) -> PNG: success / collision / failure per condition
-(stacked bars), with the narrowest gap passed and the share of direct gaps
-passed beside them.
+(stacked bars), with the narrowest gap passed and the shares of direct gaps
+(all, and narrow ones) passed beside them.
 render_sweeps(rows) -> PNG: the two sweeps (beam half-angle on corrugated
 objects, critical angle on smooth ones): rates and the missed / phantom
 sector fractions against the swept angle.
@@ -45,10 +45,11 @@ def render_rates(rows: list[dict], title: str = "", dpi: int = 110) -> bytes:
     ax.set_xlabel("share of runs")
     ax.legend(loc="lower right", fontsize=8)
     ax.set_title(title or "lab worlds: outcome by sonar condition", fontsize=10)
-    bx.barh(y - 0.2, [_val(r["narrowest_gap_passed"]) for r in rows], height=0.4, color="#5b7db1",
-            label="narrowest gap passed [m]")
-    bx.barh(y + 0.2, [_val(r["direct_gap_pass_rate"]) for r in rows], height=0.4, color="#e0a030",
-            label="direct gaps passed (share)")
+    for off, key, colour, label in ((-0.27, "narrowest_gap_passed", "#5b7db1", "narrowest gap passed [m]"),
+                                    (0.0, "direct_gap_pass_rate", "#e0a030", "direct gaps passed (share)"),
+                                    (0.27, "narrow_gap_pass_rate", "#7b4fa0",
+                                     "narrow direct gaps (<= 1.25 m) passed (share)")):
+        bx.barh(y + off, [_val(r.get(key)) for r in rows], height=0.27, color=colour, label=label)
     bx.set_xlabel("m / share")
     bx.legend(loc="lower right", fontsize=8)
     bx.grid(True, axis="x", lw=0.4, alpha=0.5)

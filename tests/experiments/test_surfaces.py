@@ -60,7 +60,8 @@ def test_job_rows_carry_perception_counts(surface):
 
 
 def _rows(over=None):
-    base = {"phantom_fraction": 0.0, "direct_gap_pass_rate": 0.5, "narrowest_gap_passed": 1.0,
+    base = {"phantom_fraction": 0.0, "direct_gap_pass_rate": 0.5, "narrow_gap_pass_rate": 0.5,
+            "narrowest_gap_passed": 1.0,
             "missed_fraction": 0.05, "collision_rate": 0.1}
     rows = [{"label": c.label, **base} for c in CONDITIONS]
     for (label, key), value in (over or {}).items():
@@ -69,7 +70,7 @@ def _rows(over=None):
 
 
 def test_findings_follow_the_numbers():
-    rows = _rows({("corrugated", "phantom_fraction"): 0.1, ("corrugated", "direct_gap_pass_rate"): 0.2,
+    rows = _rows({("corrugated", "phantom_fraction"): 0.1, ("corrugated", "narrow_gap_pass_rate"): 0.2,
                     ("smooth", "missed_fraction"): 0.5, ("smooth", "collision_rate"): 0.4})
     f = findings(rows)
     assert f["corrugated_look_wider"]["holds"] and f["smooth_missed_and_hit"]["holds"]
