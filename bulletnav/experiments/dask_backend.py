@@ -41,6 +41,12 @@ def connect(address: str, timeout: float | None = None) -> "DaskExecutor":
     except (OSError, TimeoutError, ValueError, TypeError) as err:
         raise UserError(f"--scheduler {address}: cannot connect to the dask scheduler "
                         f"({type(err).__name__}: {err})") from None
+    try:  # a cluster without workers would take the jobs and never run them
+        client.wait_for_workers(1, timeout=timeout or CONNECT_TIMEOUT)
+    except (OSError, TimeoutError) as err:
+        client.close()
+        raise UserError(f"--scheduler {address}: no dask worker joined the scheduler "
+                        f"({type(err).__name__}: {err})") from None
     return DaskExecutor(client)
 
 

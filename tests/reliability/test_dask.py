@@ -83,6 +83,18 @@ def test_unreachable_scheduler_is_one_line_exit_2(command, tmp_path, monkeypatch
     assert not results.exists()
 
 
+def test_scheduler_without_workers_is_one_line_exit_2(world, tmp_path, monkeypatch, capfd):
+    monkeypatch.setattr(dask_backend, "CONNECT_TIMEOUT", 1.0)
+    with distributed.LocalCluster(n_workers=0, processes=False, dashboard_address=":0",
+                                  protocol="tcp", host="127.0.0.1") as empty:
+        results = tmp_path / "r.jsonl"
+        code = cli(["eval", world, *POINT_TEACHER, "--scheduler", empty.scheduler_address,
+                    "--results", results, "--no-progress", "--json"])
+    out, err = capfd.readouterr()
+    assert code == 2 and out == "" and "no dask worker" in one_error_line(err)
+    assert not results.exists()
+
+
 @pytest.mark.slow
 @pytest.mark.parametrize("argv", [["paper", "--table", "2", "--quick"],
                                   ["study", "surfaces", "--quick"]])
