@@ -19,6 +19,11 @@ path is straight between the original vertices, so two turns are never in
 successive steps and every zig-zag would vanish. Steps shorter than
 MIN_MOTION (a robot pushing against an object, or standing) have no
 direction and are left out of the turn sequence.
+
+The tricycle's 0.2 s step at 0.3 m/s is itself 0.06 m, but its heading can
+change by at most 0.06 m / 0.4 m (minimum turning radius) = 8.6 deg in a
+step, so by this definition a tricycle never turns, let alone undulates:
+its undulations are 0 (the paper quotes none for the tricycle either).
 """
 from __future__ import annotations
 
