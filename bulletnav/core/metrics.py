@@ -173,4 +173,15 @@ def summary(runs: Sequence[dict]) -> dict[str, object]:
     doc["errors"] = len(runs) - len(done)
     for name in OUTCOMES:
         doc[f"{name}_count"] = sum(r["outcome"] == name for r in done)
+    doc.update(_means(done, ok))
     return doc
+
+
+def _means(done: Sequence[dict], ok: Sequence[dict]) -> dict[str, float]:
+    """Drift over every finished run, path ratio over the successful ones."""
+    def mean(values):
+        values = [v for v in values if v is not None and math.isfinite(v)]
+        return float(np.mean(values)) if values else 0.0
+    drifts = [r.get("final_drift", 0.0) for r in done]
+    return {"mean_final_drift": mean(drifts), "max_final_drift": max(drifts, default=0.0),
+            "mean_path_ratio": mean([r.get("path_ratio") for r in ok])}
