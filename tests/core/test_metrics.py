@@ -102,9 +102,9 @@ def test_clearance_drift_and_empty_inputs():
 
 def test_summary_pools_successful_runs_and_skips_errors():
     runs = [
-        {"outcome": "success", "undulations": 3, "path_length": 0.6},
-        {"outcome": "success", "undulations": 1, "path_length": 0.6},
-        {"outcome": "collision", "undulations": 50, "path_length": 0.6},
+        {"outcome": "success", "undulations": 3, "path_length": 0.6, "path_ratio": 1.2, "final_drift": 0.1},
+        {"outcome": "success", "undulations": 1, "path_length": 0.6, "path_ratio": 1.4, "final_drift": 0.3},
+        {"outcome": "collision", "undulations": 50, "path_length": 0.6, "path_ratio": 9.0, "final_drift": 0.2},
         {"outcome": "error"},
     ]
     doc = m.summary(runs)
@@ -112,3 +112,5 @@ def test_summary_pools_successful_runs_and_skips_errors():
     assert doc["success_rate"] == pytest.approx(2 / 3)
     # 4 undulations over 1.2 m = 20 steps of 0.06 m -> 200 per 1000
     assert doc["undulations_per_1000"] == pytest.approx(200.0)
+    assert doc["mean_final_drift"] == pytest.approx(0.2) and doc["max_final_drift"] == 0.3
+    assert doc["mean_path_ratio"] == pytest.approx(1.3)  # successful runs only
