@@ -38,6 +38,24 @@ def bench_forward(kind: str, hidden: int, reps: int = 20000) -> float:
     return (time.perf_counter() - start) / reps * 1e6
 
 
+def bench_decide(kind: str, reps: int = 5000) -> float:
+    """One navigator step: range transform, context update, forward pass, decoding."""
+    import math
+    from bulletnav.core.geometry import Pose2
+    from bulletnav.core.interfaces import Observation
+    from bulletnav.core.world import Task
+    from bulletnav.navigators.neural import NAVIGATORS
+
+    nav = NAVIGATORS[kind](net=init_weights(NetSpec(kind, 18 if kind != "reactive" else 6), 0))
+    nav.reset(Task((0.0, 0.0, 0.0), (3.0, 1.0)))
+    ranges = np.random.default_rng(2).uniform(0.3, 2.0, 24)
+    obs = [Observation(ranges, 3.0, 0.3 + 0.01 * i, Pose2(0.0, 0.0, 0.01 * i), (3.0, 1.0)) for i in range(reps)]
+    start = time.perf_counter()
+    for o in obs:
+        nav.decide(o)
+    return (time.perf_counter() - start) / reps * 1e6
+
+
 def main() -> None:
     torch.set_num_threads(1)
     print("| what | measured | target |\n| --- | --- | --- |")
@@ -46,6 +64,9 @@ def main() -> None:
     for kind, hidden in (("reactive", 6), ("context", 18), ("tricycle", 18)):
         net = NetSpec(kind, hidden)
         print(f"| forward pass {net.label()} (numpy) | {bench_forward(kind, hidden):.1f} us | <= 20 us |")
+    for kind in ("reactive", "context", "tricycle"):
+        print(f"| whole navigator step, {kind} (transform, context, net, decode) | "
+              f"{bench_decide(kind):.1f} us | (for reference) |")
 
 
 if __name__ == "__main__":

@@ -106,11 +106,18 @@ def metadata(req: TrainRequest, ts: TrainingSet, errors: dict, out: str) -> dict
         "algorithm": req.algo, "epochs": req.epochs, "seed": req.seed, "hidden": req.spec.hidden,
         "impl": req.impl, "dataset_sha256": ts.sha256, "dataset_source": ts.info.get("source", ""),
         "patterns": ts.patterns, "trajectories": ts.trajectories,
-        "max_range": ts.info.get("max_range"), "context_source": "teacher" if req.net != "reactive" else "",
+        "max_range": ts.info.get("max_range"), "context_source": _context_source(req),
         "final_errors": {k: round(v, 6) for k, v in errors.items()},
         "package_version": bulletnav.__version__,
         "command": "bulletnav " + shlex.join(argv), "argv": argv,
     }
+
+
+def _context_source(req: TrainRequest) -> str:
+    """Where the context units of the training rows come from (nets/dataset.py)."""
+    if req.net == "reactive":
+        return ""
+    return "teacher" + (" + the net's own (aggregated rows)" if req.aggregate else "")
 
 
 def recorded_argv(meta: dict, out: str | Path) -> list[str]:
@@ -123,9 +130,12 @@ def recorded_argv(meta: dict, out: str | Path) -> list[str]:
 def shipped_recipes() -> dict[str, "TrainRequest"]:
     """How each shipped file in bulletnav/models/ is made (tools/make_models.py runs these):
     RPROP for the defaults (the paper's choice), 4000 iterations as in Table 1
-    for the point-robot nets, 10000 for the tricycle net (section 6)."""
+    for the point-robot nets, 10000 for the tricycle net (section 6). The
+    context net adds 3 rounds of dataset aggregation (experiments/aggregate.py):
+    on its aggregation episodes success went 34 % -> 81 -> 90 -> 88 %, collisions
+    53 % -> 5 -> 2 -> 1 %; the paper's recipe alone generalises poorly here."""
     r = {"reactive": TrainRequest("reactive", "rprop", PAPER_EPOCHS["reactive"], hidden=6),
-         "context": TrainRequest("context", "rprop", PAPER_EPOCHS["context"], hidden=18),
+         "context": TrainRequest("context", "rprop", PAPER_EPOCHS["context"], hidden=18, aggregate=3),
          "tricycle": TrainRequest("tricycle", "rprop", PAPER_EPOCHS["tricycle"], hidden=18),
          "reactive-bpepoch": TrainRequest("reactive", "bpepoch", 4000, hidden=6),
          "reactive-bpstoch": TrainRequest("reactive", "bpstoch", 4000, hidden=6),

@@ -99,8 +99,24 @@ class NetWeights:
 
     def forward(self, x: np.ndarray) -> np.ndarray:
         """Output activations for one input (n_in,) or a batch (N, n_in)."""
+        if x.ndim == 1:
+            return self._forward1(x)
         h = _sigmoid(x @ self.w1.T + self.b1)
         return _sigmoid(h @ self.w2.T + self.b2)
+
+    def _forward1(self, x: np.ndarray) -> np.ndarray:
+        """One input with the sigmoid's constants folded into the weights
+        (sigmoid(z) = 1/2 + tanh(z/2)/2): 8 numpy calls, a few microseconds."""
+        fast = self.__dict__.get("_fast")
+        if fast is None:
+            a, av = 0.5 * self.w1, 0.5 * self.b1
+            b, bv = 0.25 * self.w2, 0.25 * self.w2.sum(axis=1) + 0.5 * self.b2
+            fast = self.__dict__["_fast"] = (a, av, b, bv)
+        a, av, b, bv = fast
+        v = np.tanh(b @ np.tanh(a @ x + av) + bv)
+        v *= 0.5
+        v += 0.5
+        return v
 
     def tensors(self) -> dict[str, np.ndarray]:
         return {name: np.ascontiguousarray(getattr(self, name), dtype=np.float64) for name in TENSORS}
