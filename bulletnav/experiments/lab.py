@@ -37,9 +37,11 @@ def _dump(doc) -> str:
 
 
 def run_lab(out: Path, model: str = "", seed: int = 0, workers: int | None = None,
-            record_dir: Path | None = None, progress: bool = True) -> tuple[dict, str]:
-    """Run the 38 lab runs; (summary JSON, markdown beside the paper's row)."""
-    worlds = shipped_worlds("lab")
+            record_dir: Path | None = None, progress: bool = True,
+            worlds=None) -> tuple[dict, str]:
+    """Run the 38 lab runs (or every task of `worlds`); (summary JSON, markdown
+    beside the paper's row)."""
+    worlds = list(worlds) if worlds is not None else shipped_worlds("lab")
     opts = lab_options(model, seed)
     jobs = jobs_for(worlds, opts, record_dir)
     runs = run_campaign(jobs, workers, results=out / "results.jsonl", progress=progress, desc="lab")
@@ -53,5 +55,8 @@ def run_lab(out: Path, model: str = "", seed: int = 0, workers: int | None = Non
            "paper": paper[0], "options": opts.as_dict(), "worlds": [w.name for w in worlds]}
     _write_atomic(out / "lab.json", _dump(doc))
     text = ("Laboratory experiment (paper section 6, Table 5 experiment row)\n\n"
-            + markdown_rows([doc], paper) + f"\n\nper-run results: {out}/runs/, summary: {out}/lab.json")
+            + markdown_rows([doc], paper)
+            + f"\n\nodometry drift at the end: mean {doc['mean_final_drift']:.2f} m, "
+              f"max {doc['max_final_drift']:.2f} m; path / straight line (successes): "
+              f"{doc['mean_path_ratio']:.2f}\nper-run results: {out}/runs/, summary: {out}/lab.json")
     return doc, text

@@ -98,3 +98,26 @@ def test_lab_unwritable_out_exits_2(tmp_path, capfd):
     blocker.write_text("")
     assert main(["lab", "--out", str(blocker / "sub"), "--json"]) == 2
     assert "--out" in _one_error_line(capfd.readouterr().err)
+
+
+def test_lab_writes_per_run_results_and_resumes(tmp_path):
+    from bulletnav.core.worldfile import parse_world
+    from bulletnav.experiments.lab import run_lab
+    world = parse_world(WORLD, "duo.toml")
+    doc, text = run_lab(tmp_path, workers=2, progress=False, worlds=[world])
+    assert doc["runs"] == 2 and doc["paper"]["success_rate"] == 32 / 38
+    assert doc["options"]["dynamics"] == "bullet" and doc["options"]["pose"] == "odometry"
+    assert sorted(p.name for p in (tmp_path / "runs").iterdir()) == ["duo-task00.json", "duo-task01.json"]
+    assert json.loads((tmp_path / "lab.json").read_text())["runs"] == 2
+    assert "| experiment (bulletnav lab) | 2 |" in text
+    again, _ = run_lab(tmp_path, workers=2, progress=False, worlds=[world])  # all from results.jsonl
+    assert again == doc
+
+
+@pytest.mark.slow
+def test_full_lab_json(tmp_path):
+    proc = subprocess.run([BULLETNAV, "lab", "--out", str(tmp_path), "--json", "--no-progress"],
+                          capture_output=True, text=True, timeout=900)
+    assert proc.returncode == 0, proc.stderr
+    doc = json.loads(proc.stdout)
+    assert doc["runs"] == 38 and len(doc["worlds"]) == 7
