@@ -25,11 +25,22 @@ the demands of the occupied sectors on either side of the best free sector
 Context rule (Borenstein and Koren 1991, Slack 1993): the first time the
 goal direction is blocked the reactive choice sets a side, +1 (go left,
 counter-clockwise, keeping the object on the right) or -1; 180 deg counts as
-left. While the goal direction stays blocked, the teacher sweeps from the
-goal direction towards that side only (30, 60, ... 330 deg for the left,
-mirrored for the right) and takes the first satisfying direction; with none,
-the least shortfall in the same sweep order. The side is released when the
-goal direction satisfies the rule again (the way to the goal is free).
+left. While the side is in force:
+  * sectors count as occupied up to R_r + lookahead (the point navigator uses
+    its step, 0.2 m): the robot is about to move that far, and an object just
+    beyond R_r would otherwise flicker in and out of view and undo the side;
+  * the teacher sweeps towards its side only, starting 90 deg short of its
+    previous motion (carried into the current goal frame), never before the
+    goal direction, and takes the first satisfying direction (with none, the
+    least shortfall in the same sweep order): the kept object stays on the
+    same side, as in wall following;
+  * the side is released only when the goal direction satisfies the rule and
+    the goal is nearer than where the side was decided (the leave condition
+    of Bug2): releasing as soon as the goal direction looks free made the
+    teacher flip sides in front of the same object (measured: 58% success
+    instead of 88-90% in closed loop);
+  * after a full turn (2 pi of accumulated turning of the motion) the other
+    side is tried, so the teacher cannot circle a pocket for ever.
 """
 from __future__ import annotations
 
@@ -151,6 +162,7 @@ class ContextTeacher:
             raise ValueError(f"need max_range > 0 and lookahead >= 0: {max_range}, {lookahead}")
         self.max_range = float(max_range)  # [m] R_x
         self.lookahead = float(lookahead)  # [m] extra reach while a side decision is in force
+        self.max_wound = 2 * np.pi  # [rad] turning after which the other side is tried
         self.reset()
 
     def reset(self) -> None:
@@ -165,7 +177,7 @@ class ContextTeacher:
         k = self._choose(ranges, goal_distance, turned)
         if self.side and self.previous is not None:
             self.wound += float(wrap_angle((k - self.previous) * DIRECTION_STEP + turned))
-        if abs(self.wound) >= 2 * np.pi:  # a full circle round the same place: try the other side
+        if abs(self.wound) >= self.max_wound:  # a full circle round the same place: try the other side
             self.side, self.hit_distance, self.wound = -self.side, float(goal_distance), 0.0
         self.previous = k
         return k
