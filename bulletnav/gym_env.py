@@ -8,7 +8,10 @@ Options (keyword arguments of make): robot "point" | "tricycle"; dynamics
 "ideal" | "realistic"; world: a World, a world file or a shipped world name
 (None: a fresh random world per reset, paper section 4 rules, from the reset
 seed or options={"world_seed": n}); task: a task index (None: drawn per
-reset); context: append the 12 context units (default True).
+reset); context: append the 12 context units (default True); pose "truth" |
+"odometry" (what the observation is computed from: the true pose, default,
+or the tricycle's dead reckoning, which drifts under PyBullet wheel slip, as
+in the laboratory).
 
 Observation (float32): the 24 sector ranges transformed by equations 1-2
 (core/representation.transform_ranges with R_x = 1.0 m for the point robot,
@@ -19,7 +22,8 @@ the heading reached, relative to the goal direction).
 Action: Discrete(12), goal-frame direction 30k deg (point robot, step
 0.2 m), or Discrete(7), steering angle -45 + 15j deg (tricycle, 0.3 m/s for
 0.2 s).
-Reward: +1 on reaching the goal (0.15 m point, 0.3 m tricycle) without
+Reward: +1 on reaching the goal (0.15 m point, 0.3 m tricycle, from the pose
+the observation uses, as an episode decides it) without
 contact, -1 on contact (the episode terminates on either), plus progress
 shaping PROGRESS_REWARD x (metres the believed goal distance shrank this
 step), which is potential-based (Ng et al. 1999: Phi = -0.1 d), so it speeds
@@ -63,9 +67,9 @@ class SonarNavEnv(gym.Env):
 
     def __init__(self, robot: str = "point", dynamics: str = "kinematic", sonar: str = "ideal",
                  world=None, task: int | None = None, context: bool = True, step: float = 0.2,
-                 speed: float = 0.3, dt: float = 0.2, max_steps: int = 0) -> None:
+                 speed: float = 0.3, dt: float = 0.2, max_steps: int = 0, pose: str = "truth") -> None:
         self.options = EpisodeOptions(navigator="teacher", robot=robot, dynamics=dynamics, sonar=sonar,
-                                      pose="truth", step=step if robot == "point" else 0.0,
+                                      pose=pose, step=step if robot == "point" else 0.0,
                                       speed=speed, dt=dt, max_steps=max_steps).resolved()
         self.world = _load(world)
         if self.world is not None and task is not None and not 0 <= task < len(self.world.tasks):
@@ -105,7 +109,7 @@ class SonarNavEnv(gym.Env):
 
     def _sense(self) -> np.ndarray:
         robot, goal = self._setup.robot, self.current_world.tasks[self.current_task].goal
-        belief = robot.odom_pose()
+        belief = robot.odom_pose() if self.options.pose == "odometry" else robot.true_pose()
         gamma = math.atan2(goal[1] - belief.y, goal[0] - belief.x)
         ref = wrap_angle(robot.true_pose().theta + gamma - belief.theta)
         scan = self._setup.scan(np.asarray(robot.sonar_position(), float), ref, False)

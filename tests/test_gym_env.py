@@ -16,7 +16,7 @@ CORRIDOR = World("gym-box", (5.0, 4.0), boxes=(Box((2.5, 2.0), (0.6, 1.6, 0.6)),
 @pytest.mark.parametrize("kwargs", [{"robot": "point"}, {"robot": "tricycle"},
                                     {"robot": "point", "context": False, "world": CORRIDOR},
                                     {"robot": "tricycle", "dynamics": "bullet", "sonar": "realistic",
-                                     "world": CORRIDOR, "max_steps": 20}])
+                                     "world": CORRIDOR, "max_steps": 20, "pose": "odometry"}])
 def test_check_env_passes_without_warnings(kwargs):
     env = gymnasium.make(ENV_ID, **kwargs)
     with warnings.catch_warnings():
