@@ -10,8 +10,11 @@ Each situation or trajectory is followed by its mirror image (section 5), so
 the paper's sizes give 560 rows, 60 and 94 trajectories.
 
 Worlds: n_worlds random worlds (core/worldgen.generate_world, seeds drawn
-from SeedSequence(seed)); trajectory i uses world i mod n_worlds and that
-world's task (i // n_worlds) mod tasks. Ranges come from the PyBullet sonar
+from SeedSequence(seed); section 4 rules with R_x = 1.0 m for the point
+robot, the laboratory look of section 6 with gaps of 1-1.6 m for the
+tricycle); trajectory i uses world i mod n_worlds and that world's task
+(i // n_worlds) mod tasks. A tricycle part is drawn again (another task, a
+new warm-up) when it meets no object or when the teacher collides in it. Ranges come from the PyBullet sonar
 (sim/sonar.py BulletSonar on sim/scene.py, `sonar` = "ideal" as in the paper
 or "realistic"); sensor="analytic" uses the analytic sonar instead (equal for
 the ideal sonar, see tests/experiments/test_data.py). Context trajectories and

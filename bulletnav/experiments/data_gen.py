@@ -43,9 +43,12 @@ class Sensor:
 
 
 def worlds_for(cfg) -> list:
+    """Point-robot kinds: section 4 worlds (gaps >= R_x / 2); tricycle: the
+    laboratory look of section 6 (objects grown beside each other, gaps 1-1.6 m)."""
     from bulletnav.core.worldgen import RandomWorldConfig, generate_world
     seeds = np.random.SeedSequence(cfg.seed).generate_state(cfg.n_worlds, dtype=np.uint32)
-    wcfg = RandomWorldConfig(max_reactive_range=cfg.max_range)
+    lab = dict(placement="grow", min_gap=1.0, max_gap=1.6) if cfg.kind == "tricycle" else {}
+    wcfg = RandomWorldConfig(max_reactive_range=cfg.max_range, **lab)
     return [(int(s), generate_world(int(s), wcfg)) for s in seeds]
 
 
@@ -151,9 +154,12 @@ def tricycle_rows(cfg, worlds, rng, sensors) -> tuple[list, dict]:
     for i in range(cfg.count):
         w = i % len(worlds)
         for attempt in range(20):
+            before = stats["collisions"]
             rows = _tricycle_part(cfg, worlds[w], (i // len(worlds) + attempt) % len(worlds[w][1].tasks),
                                   rng, sensors[w], stats)
-            if any(colours(r["ranges"], r["goal_distance"], cfg.max_range).any() for r in rows):
+            # a part is kept if it meets an object and the teacher does not hit it
+            if stats["collisions"] == before and any(
+                    colours(r["ranges"], r["goal_distance"], cfg.max_range).any() for r in rows):
                 break
             stats["retries"] += 1
         out.append(rows)
