@@ -80,3 +80,14 @@ def test_analytic_sensor_equals_the_pybullet_sonar_for_the_ideal_sonar():
     err = b["ranges"][fin] - a["ranges"][fin]
     # rays 1 deg apart can miss a corner by up to r * tan(0.5 deg); Bullet adds ~1 mm
     assert np.all(np.abs(err) <= 0.009 * a["ranges"][fin] + 2e-3)
+
+
+def test_tricycle_contexts_start_at_zero_and_follow_the_heading(small):
+    a = small["tricycle"]
+    for t in np.unique(a["trajectory"]):
+        rows = np.flatnonzero(a["trajectory"] == t)
+        assert np.all(a["contexts"][rows[0]] == 0) and np.isnan(a["psi"][rows[0]])
+        for p, q in zip(rows[:-1], rows[1:]):
+            assert np.allclose(rep.next_context(a["contexts"][p], a["delta"][q], a["psi"][q]), a["contexts"][q])
+        if not a["mirror"][rows[0]]:  # psi = heading - goal bearing = -(goal bearing relative to heading)
+            assert np.allclose(a["psi"][rows[1:]], -a["goal_bearing"][rows[1:]])
