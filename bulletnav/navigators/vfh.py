@@ -23,10 +23,13 @@ the nets:
    the heading and to the previous choice break near-ties (VFH+ cost, 5:2:2),
    since without them the robot flips between two valleys step by step (seen
    on the lab worlds). No free bin at all: the least dense bin.
-Defaults (tau = 300, R_w = 1.5 m, safety 0.05 m, s_max = 18 bins = 90 deg)
-were chosen on worlds sim-1..3 (ideal sonar): with tau = 20 the tricycle
-finds no valley wide enough and collides in 10-16 of 27 tasks; tau = 300
-reaches all 27 with either robot (and 36 of 38 lab tasks, tricycle).
+Defaults (tau = 300 at 0.06 m between scans, R_w = 1.5 m, safety 0.05 m,
+s_max = 18 bins = 90 deg) were chosen on worlds sim-1..3 (ideal sonar): with
+tau = 20 the tricycle finds no valley wide enough and collides in 10-16 of
+27 tasks; tau = 300 reaches all 27 (and 36 of 38 lab tasks). The point
+robot's 0.2 m steps give 3.3 times fewer scans per metre, so tau scales
+with (0.06 m / travel)^2 (default_threshold): 27 for 0.2 m steps, which
+reaches 20 of 20 tasks of 4 benchmark worlds where 300 collided in 11.
 Bins are centred on multiples of 5 deg in the goal frame, bin 0 = the goal.
 The tricycle turns the chosen direction into a steering angle with
 classical.steer_towards (proportional, +-45 deg).
@@ -49,6 +52,15 @@ CELL = 0.1  # [m] certainty grid resolution
 GRID_HALF = 15.0  # [m] the grid spans +-this around the first believed position
 HIMM_INC, HIMM_DEC, C_MAX = 3, 1, 15
 COST_GOAL, COST_HEADING, COST_PREVIOUS = 5.0, 2.0, 2.0  # VFH+ weights
+TAU_REF, TRAVEL_REF = 300.0, 0.06  # threshold tuned at 0.06 m between scans (tricycle, 0.3 m/s x 0.2 s)
+CONTROL_DT = 0.2  # [s] the tricycle's control period (experiments/options.py default)
+
+
+def default_threshold(travel: float) -> float:
+    """tau for `travel` [m] between scans: certainty grows by one reading per scan, so
+    with longer steps fewer readings land per metre of approach, and the magnitude
+    goes with c^2: tau = TAU_REF (TRAVEL_REF / travel)^2 (0.2 m steps: 27)."""
+    return TAU_REF * (TRAVEL_REF / travel) ** 2
 ROBOT_RADIUS = {"point": 0.1, "tricycle": 0.31}  # [m] disc; tricycle half-width + nose margin
 
 
@@ -57,9 +69,11 @@ class VFHNavigator(_Classical):
     name = "vfh"
 
     def __init__(self, robot_kind: str = "point", step: float = 0.2, speed: float = 0.3,
-                 window: float = 1.5, threshold: float = 300.0, s_max: int = 18,
+                 window: float = 1.5, threshold: float | None = None, s_max: int = 18,
                  smoothing: int = 2, safety: float = 0.05) -> None:
         super().__init__(robot_kind, step, speed)
+        if threshold is None:
+            threshold = default_threshold(self.step if robot_kind == "point" else self.speed * CONTROL_DT)
         if not (window > 0 and threshold > 0 and 2 <= s_max < N_BINS and smoothing >= 0
                 and safety >= 0):
             raise ValueError("VFH needs window > 0, threshold > 0, 2 <= s_max < 72, "
