@@ -131,12 +131,15 @@ def shipped_recipes() -> dict[str, "TrainRequest"]:
     """How each shipped file in bulletnav/models/ is made (tools/make_models.py runs these):
     RPROP for the defaults (the paper's choice), 4000 iterations as in Table 1
     for the point-robot nets, 10000 for the tricycle net (section 6). The
-    context net adds 3 rounds of dataset aggregation (experiments/aggregate.py):
-    on its aggregation episodes success went 34 % -> 81 -> 90 -> 88 %, collisions
-    53 % -> 5 -> 2 -> 1 %; the paper's recipe alone generalises poorly here."""
+    context and tricycle nets add rounds of dataset aggregation
+    (experiments/aggregate.py), because the paper's recipe alone generalises
+    poorly here. Measured on their aggregation episodes (see each file's
+    metadata "aggregation"): context success 38 % -> 88 -> 86 -> 89 %,
+    collisions 44 % -> 1 -> 1 -> 2 %; tricycle (trial run, 4000 epochs)
+    success 22 % -> 92 -> 90 %, collisions 73 % -> 8 -> 10 %."""
     r = {"reactive": TrainRequest("reactive", "rprop", PAPER_EPOCHS["reactive"], hidden=6),
          "context": TrainRequest("context", "rprop", PAPER_EPOCHS["context"], hidden=18, aggregate=3),
-         "tricycle": TrainRequest("tricycle", "rprop", PAPER_EPOCHS["tricycle"], hidden=18),
+         "tricycle": TrainRequest("tricycle", "rprop", PAPER_EPOCHS["tricycle"], hidden=18, aggregate=2),
          "reactive-bpepoch": TrainRequest("reactive", "bpepoch", 4000, hidden=6),
          "reactive-bpstoch": TrainRequest("reactive", "bpstoch", 4000, hidden=6),
          "reactive-h2": TrainRequest("reactive", "rprop", 4000, hidden=2),

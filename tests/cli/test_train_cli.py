@@ -106,3 +106,19 @@ def test_console_script_json_is_the_only_stdout(tmp_path):
                            str(tmp_path / "x.safetensors"), "--json"], capture_output=True, text=True)
     assert proc.returncode == 0, proc.stderr
     assert json.loads(proc.stdout)["algo"] == "bpepoch"
+
+
+def test_size_with_data_is_refused(tmp_path, capfd):
+    data = _dataset(tmp_path / "r.npz")
+    code = main(["train", "--net", "reactive", "--algo", "rprop", "--epochs", "2", "--data", str(data),
+                 "--size", "50", "--out", str(tmp_path / "x.safetensors")])
+    err = capfd.readouterr().err.strip()
+    assert code == 2 and err.startswith("bulletnav: error: --size") and len(err.splitlines()) == 1
+
+
+def test_recorded_command_lists_the_options_used(tmp_path):
+    from bulletnav.experiments.training import TrainRequest
+    req = TrainRequest("context", "rprop", 10, seed=3, aggregate=2, size=40)
+    assert req.argv("o.safetensors") == ["train", "--net", "context", "--algo", "rprop", "--hidden", "18",
+                                         "--epochs", "10", "--seed", "3", "--size", "40",
+                                         "--aggregate", "2", "--out", "o.safetensors"]
