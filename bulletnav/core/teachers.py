@@ -26,7 +26,7 @@ Context rule (Borenstein and Koren 1991, Slack 1993): the first time the
 goal direction is blocked the reactive choice sets a side, +1 (go left,
 counter-clockwise, keeping the object on the right) or -1; 180 deg counts as
 left. While the side is in force:
-  * sectors count as occupied up to R_r + lookahead (the point navigator uses
+  * sectors count as occupied up to min(d_g, R_x + lookahead) (the point navigator uses
     its step, 0.2 m): the robot is about to move that far, and an object just
     beyond R_r would otherwise flicker in and out of view and undo the side;
   * the teacher sweeps towards its side only, starting 90 deg short of its
@@ -50,9 +50,10 @@ import numpy as np
 
 from bulletnav.core.geometry import wrap_angle
 from bulletnav.core.interfaces import DIRECTION_STEP, N_DIRECTIONS, N_SECTORS
-from bulletnav.core.representation import direction_index, reactive_range
+from bulletnav.core.representation import direction_index
 
 BLUE, GREEN, YELLOW = 1, 2, 3  # the gap in sectors each colour demands
+SWEEP_BACK = 3  # directions (of 30 deg) a side-keeping sweep starts short of the last motion
 
 
 def _gap_table() -> np.ndarray:
@@ -69,10 +70,11 @@ _ABS_STEPS = np.minimum(np.arange(N_DIRECTIONS), N_DIRECTIONS - np.arange(N_DIRE
 def colours(ranges: np.ndarray, goal_distance: float, max_range: float,
             lookahead: float = 0.0) -> np.ndarray:
     """(24,) int: 0 free, 1 blue, 2 green, 3 yellow (section 3). With a
-    lookahead [m], sectors up to R_r + lookahead count (blue beyond R_r)."""
+    lookahead [m], sectors up to min(d_g, R_x + lookahead) count (blue beyond
+    R_x; objects beyond the goal stay ignored)."""
     r = np.asarray(ranges, float)
     need = np.where(r < max_range / 4, YELLOW, np.where(r < max_range / 2, GREEN, BLUE))
-    return np.where(r <= reactive_range(goal_distance, max_range) + lookahead, need, 0)
+    return np.where(r <= min(float(goal_distance), max_range + lookahead), need, 0)
 
 
 def shortfall(need: np.ndarray) -> np.ndarray:
@@ -124,7 +126,7 @@ def sweep_start(side: int, previous: int | None) -> int:
     if previous is None:
         return 0
     steps = (side * previous) % N_DIRECTIONS  # the previous motion, counted towards side
-    return max(0, steps - N_DIRECTIONS // 4)
+    return max(0, steps - SWEEP_BACK)
 
 
 def swept_choice(need: np.ndarray, side: int, start: int = 0) -> int:
