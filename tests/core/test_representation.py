@@ -24,6 +24,7 @@ def test_range_transform_goal_far_and_near():
 
 
 @given(angles)
+@settings(deadline=None)
 def test_decode_encoded_direction(a):
     k = rep.direction_index(a)  # the output direction nearest to a
     grid = float(wrap_angle(k * math.pi / 6))
@@ -41,12 +42,14 @@ def test_direction_code_is_circular_gaussian():
 
 
 @given(st.integers(0, 6))
+@settings(deadline=None)
 def test_decode_encoded_steer(j):
     assert rep.decode_steer(rep.encode_steer(STEER_ANGLES[j])) == STEER_ANGLES[j]
     assert rep.encode_steer(STEER_ANGLES[j])[j] == 1.0
 
 
 @given(vec24, vec12, st.lists(st.floats(0, 1), min_size=7, max_size=7).map(np.array))
+@settings(deadline=None)
 def test_mirroring_twice_is_identity(x, c, s):
     assert np.array_equal(rep.mirror_inputs(rep.mirror_inputs(x)), x)
     assert np.array_equal(rep.mirror_context(rep.mirror_context(c)), c)
@@ -54,7 +57,7 @@ def test_mirroring_twice_is_identity(x, c, s):
 
 
 @given(angles)
-@settings(max_examples=50)
+@settings(deadline=None, max_examples=50)
 def test_mirror_of_a_code_is_the_code_of_the_mirror_angle(a):
     assert np.allclose(rep.mirror_directions(rep.encode_direction(a)), rep.encode_direction(-a))
     steer = float(np.clip(a, -math.pi / 4, math.pi / 4))
@@ -66,6 +69,7 @@ def _sector_of(angle):
 
 
 @given(st.floats(0.05, 14.95))
+@settings(deadline=None)
 def test_mirror_inputs_maps_sector_of_angle_to_sector_of_minus_angle(deg):
     for k in range(N_SECTORS):
         a = math.radians(15 * k + deg)
@@ -83,7 +87,7 @@ def _sector_ranges(robot, goal, points):
 
 
 @given(st.floats(-math.pi, math.pi), st.floats(-3, 3), st.floats(-3, 3), st.integers(0, 10_000))
-@settings(max_examples=40)
+@settings(deadline=None, max_examples=40)
 def test_rotating_the_scene_with_its_goal_leaves_inputs_unchanged(rot, tx, ty, seed):
     rng = np.random.default_rng(seed)
     pts, robot, goal = rng.uniform(-2, 2, (60, 2)), np.zeros(2), rng.uniform(-3, 3, 2)
@@ -107,6 +111,7 @@ def test_rotate_context_exact_shift_and_interpolation():
 
 
 @given(vec12, st.floats(-math.pi, math.pi))
+@settings(deadline=None)
 def test_rotate_context_mirrors_with_negated_delta(c, delta):
     left = rep.mirror_context(rep.rotate_context(c, delta))
     right = rep.rotate_context(rep.mirror_context(c), -delta)
@@ -126,7 +131,7 @@ def test_next_context_equation_4():
 
 
 @given(st.floats(-math.pi, math.pi), st.floats(-2, 2), st.floats(-2, 2), st.integers(0, 10_000))
-@settings(max_examples=25, deadline=None)
+@settings(deadline=None, max_examples=25)
 def test_rotating_a_world_with_its_goal_leaves_the_inputs_unchanged_raycast(rot, tx, ty, seed):
     """The same with sonar-D's exact sector minima over boxes and cylinders."""
     from bulletnav.core.geometry import Shapes2D

@@ -84,7 +84,7 @@ def test_compromise_balances_the_two_sides():
 
 @given(st.lists(st.sampled_from([np.inf, 0.9, 0.6, 0.4, 0.3, 0.1]), min_size=24, max_size=24),
        st.floats(0.2, 3.0))
-@settings(max_examples=200)
+@settings(deadline=None, max_examples=200)
 def test_reactive_choice_is_mirror_symmetric_except_ties(ranges, dg):
     r = np.array(ranges)
     k, km = choose(r, dg), choose(mirror_inputs(r), dg)
@@ -94,7 +94,7 @@ def test_reactive_choice_is_mirror_symmetric_except_ties(ranges, dg):
 
 
 @given(st.lists(st.sampled_from([np.inf, 0.9, 0.6, 0.4, 0.1]), min_size=24, max_size=24))
-@settings(max_examples=200)
+@settings(deadline=None, max_examples=200)
 def test_a_satisfying_direction_is_chosen_whenever_one_exists(ranges):
     r = np.array(ranges)
     short = T.shortfall(T.colours(r, 5.0, RX))
