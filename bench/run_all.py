@@ -54,7 +54,8 @@ def sonar_rows(text: str) -> list[Row]:
         m = re.match(rf"^(.+?)\s+(\d+)\s+{NUM}\s+{NUM}\s*$", line)
         if m and m.group(1).strip() in wanted:
             name = m.group(1).strip()
-            rows.append(Row("scan cost", f"{name} ({m.group(2)} rays)",
+            unit = "sectors" if name.startswith("oracle") else "rays"
+            rows.append(Row("scan cost", f"{name} ({m.group(2)} {unit})",
                             f"{m.group(4)} ms cpu, {m.group(3)} ms wall", wanted[name]))
     return rows
 
