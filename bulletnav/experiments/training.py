@@ -135,8 +135,8 @@ def shipped_recipes() -> dict[str, "TrainRequest"]:
     (experiments/aggregate.py), because the paper's recipe alone generalises
     poorly here. Measured on their aggregation episodes (see each file's
     metadata "aggregation"): context success 38 % -> 88 -> 86 -> 89 %,
-    collisions 44 % -> 1 -> 1 -> 2 %; tricycle (trial run, 4000 epochs)
-    success 22 % -> 92 -> 90 %, collisions 73 % -> 8 -> 10 %."""
+    collisions 44 % -> 1 -> 1 -> 2 %; tricycle success 43 % -> 80 -> 90 %,
+    collisions 53 % -> 20 -> 10 %."""
     r = {"reactive": TrainRequest("reactive", "rprop", PAPER_EPOCHS["reactive"], hidden=6),
          "context": TrainRequest("context", "rprop", PAPER_EPOCHS["context"], hidden=18, aggregate=3),
          "tricycle": TrainRequest("tricycle", "rprop", PAPER_EPOCHS["tricycle"], hidden=18, aggregate=2),

@@ -39,3 +39,15 @@ def test_retraining_the_smallest_shipped_net_gives_identical_weights(tmp_path, c
         assert np.array_equal(getattr(again, name), getattr(shipped, name)), name
     same = {k: v for k, v in shipped.meta.items() if k not in ("argv", "command")}
     assert {k: v for k, v in again.meta.items() if k not in ("argv", "command")} == same
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", sorted(set(SHIPPED) - {"reactive-h2"}))
+def test_every_shipped_net_retrains_identically(tmp_path, capfd, name):
+    """Full-size (minutes for the aggregated nets): run with -m slow after the
+    generator changes; a failure means tools/make_models.py must be rerun."""
+    shipped = load_weights(shipped_path(name))
+    out = tmp_path / "again.safetensors"
+    assert main(recorded_argv(shipped.meta, out)) == 0
+    again = load_weights(out)
+    assert all(np.array_equal(getattr(again, n), getattr(shipped, n)) for n in TENSORS)
