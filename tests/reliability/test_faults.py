@@ -109,3 +109,30 @@ def test_interrupted_results_file_resumes_without_redoing(tmp_path, with_job, ca
     assert capfd.readouterr().out == clean
     assert _ran(logs) == [1, 2]
     assert results.read_text().splitlines() == lines
+
+
+def _interrupt_rename(*_args, **_kw):
+    raise KeyboardInterrupt  # Ctrl-C between writing the temporary file and renaming it
+
+
+@pytest.mark.parametrize("command", ["world", "data", "train"])
+def test_write_interrupted_before_rename_leaves_the_old_file(command, tmp_path, monkeypatch, capfd):
+    """Outputs go through a temporary file and a rename: cut there, the old file is intact
+    and no temporary file is left."""
+    data = tmp_path / "in" / "d.npz"
+    data.parent.mkdir()
+    assert cli(["data", "reactive", "--size", "2", "--worlds", "1", "--sensor", "analytic",
+                "--out", data]) == 0
+    out = tmp_path / "out" / {"world": "w.toml", "data": "d.npz", "train": "w.safetensors"}[command]
+    out.parent.mkdir()
+    out.write_bytes(b"the previous output")
+    argv = {"world": ["world", "random", "--seed", "3", "--out", out],
+            "data": ["data", "reactive", "--size", "2", "--worlds", "1", "--sensor", "analytic",
+                     "--out", out],
+            "train": ["train", "--net", "reactive", "--algo", "rprop", "--epochs", "2",
+                      "--data", data, "--out", out]}[command]
+    monkeypatch.setattr(os, "replace", _interrupt_rename)
+    assert cli(argv) == 130  # bulletnav: interrupted
+    capfd.readouterr()
+    assert out.read_bytes() == b"the previous output"
+    assert [p.name for p in out.parent.iterdir()] == [out.name]
