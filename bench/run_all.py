@@ -75,7 +75,7 @@ def robot_rows(text: str) -> list[Row]:
 
 
 def train_rows(text: str) -> list[Row]:
-    """bench_train.py: 4000 RPROP iterations (lean and torch loops), forward passes."""
+    """bench_train.py: 4000 RPROP iterations (lean and torch loops), forward passes, steps."""
     rows = []
     for line in text.splitlines():
         cells = [c.strip() for c in line.strip().strip("|").split("|")]
@@ -87,6 +87,9 @@ def train_rows(text: str) -> list[Row]:
             rows.append(Row("training s/iteration", f"RPROP 24-6-12, 280 patterns, {label}",
                             f"{value / 4000 * 1e3:.3f} ms ({value:.2f} s / 4000)",
                             "<= 0.5 ms" if "lean" in cells[0] else ""))
+        elif cells[0].startswith("whole navigator step"):
+            rows.append(Row("navigator step", cells[0][len("whole navigator step, "):],
+                            f"{value:.1f} {unit}", cells[2].strip("()")))
         elif cells[0].startswith("forward pass"):
             rows.append(Row("net forward pass", cells[0][len("forward pass "):], f"{value:.1f} {unit}",
                             cells[2]))
