@@ -19,7 +19,7 @@ from hypothesis import strategies as st
 
 from bulletnav.resources import models_dir, urdf_path
 
-from conftest import BULLETNAV, POINT_TEACHER, WORLD, cli, one_error_line
+from reliability_helpers import BULLETNAV, POINT_TEACHER, WORLD, cli, one_error_line
 
 UNWRITABLE = "/etc/hostname/sub"  # a path under a regular file: not even root can write it
 

@@ -11,7 +11,7 @@ from bulletnav.experiments import dask_backend
 from bulletnav.experiments.campaign import jobs_for, run_campaign
 from bulletnav.experiments.options import EpisodeOptions
 
-from conftest import POINT_TEACHER, cli, one_error_line
+from reliability_helpers import POINT_TEACHER, cli, one_error_line
 
 distributed = pytest.importorskip("distributed")
 

@@ -14,7 +14,7 @@ import pytest
 
 from bulletnav.cli.episodes import NAV_CHOICES
 
-from conftest import BULLETNAV, cli
+from reliability_helpers import BULLETNAV, cli
 
 STEPS = ["--max-steps", "20", "--seed", "4", "--task", "1"]
 

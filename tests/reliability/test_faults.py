@@ -17,7 +17,7 @@ import pytest
 
 from bulletnav.experiments import campaign
 
-from conftest import POINT_TEACHER, cli
+from reliability_helpers import POINT_TEACHER, cli
 
 WORLD3 = """name = "trio"
 arena = [4.0, 3.0]
