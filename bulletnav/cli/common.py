@@ -134,7 +134,8 @@ def add_json(parser: argparse.ArgumentParser) -> None:
 def add_scheduler(parser: argparse.ArgumentParser) -> None:
     """--scheduler ADDRESS: run the campaign on a dask.distributed cluster (optional extra)."""
     parser.add_argument("--scheduler", metavar="ADDRESS", default=None,
-                        help="dask.distributed scheduler to run on (default: a local process pool)")
+                        help="run on the dask.distributed scheduler at ADDRESS (e.g. tcp://host:8786; "
+                        "--workers then does not apply); default: a local process pool")
 
 
 def add_seed(parser: argparse.ArgumentParser) -> None:
