@@ -42,11 +42,14 @@ class Job:
 
     @property
     def key(self) -> str:
-        """Identity in a results file: world (name and content), task and every option
-        (seed included), so an edited world file or another option is run afresh."""
+        """Identity in a results file: world (name and content), task, every option
+        (seed included) and the weights' digest, so an edited world file, another
+        option or retrained weights are run afresh."""
+        from bulletnav.experiments.setup import model_digest
         opts = json.dumps(self.options.as_dict(), sort_keys=True)
         content = repr(replace(self.world, source=""))
-        digest = hashlib.sha1(f"{opts}|{content}".encode()).hexdigest()[:16]
+        weights = model_digest(self.options.resolved())
+        digest = hashlib.sha1(f"{opts}|{content}|{weights}".encode()).hexdigest()[:16]
         return f"{self.world.name}/{self.task}/{digest}"
 
 

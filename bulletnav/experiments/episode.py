@@ -32,7 +32,7 @@ from bulletnav.core.geometry import Pose2, wrap_angle
 from bulletnav.core.interfaces import Observation, StepRecord
 from bulletnav.core.world import World
 from bulletnav.experiments.options import EpisodeOptions
-from bulletnav.experiments.setup import build_setup
+from bulletnav.experiments.setup import build_setup, model_digest
 
 __all__ = ["EpisodeOptions", "EpisodeResult", "run_episode", "episode_seed"]
 
@@ -156,4 +156,5 @@ def _run_json(world: World, task_index: int, task, opts: EpisodeOptions,
         "odometry_drift": metrics.drift(last_true, last_odom),
         "goal_error": math.hypot(task.goal[0] - last_true.x, task.goal[1] - last_true.y),
         "navigator": opts.navigator, "robot": opts.robot, "options": opts.as_dict(),
+        "model_digest": model_digest(opts),
     }

@@ -11,7 +11,9 @@ disconnected in close().
 """
 from __future__ import annotations
 
+import functools
 import math
+import os
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -97,6 +99,41 @@ def _navigator(opts: EpisodeOptions):
     if opts.variant:
         kwargs["variant"] = opts.variant
     return neural_navigator(opts.navigator, opts.robot, opts.model or None, **kwargs)
+
+
+NET_NAVIGATORS = ("context", "reactive")
+
+
+def model_file(opts: EpisodeOptions):
+    """The weights file a net navigator will load (None for rule-based ones)."""
+    if opts.navigator not in NET_NAVIGATORS:
+        return None
+    if opts.model:
+        return opts.model
+    from bulletnav.nets.weights import shipped_path
+    kind = "tricycle" if opts.robot == "tricycle" else opts.navigator
+    return shipped_path(opts.variant or kind)
+
+
+def model_digest(opts: EpisodeOptions) -> str:
+    """sha256 (16 hex) of the weights the run uses, "" for rule-based navigators:
+    results name their weights, and a results file never resumes with stale ones."""
+    path = model_file(opts)
+    if path is None:
+        return ""
+    try:
+        st = os.stat(path)
+    except OSError:
+        return "unreadable"
+    return _file_digest(str(path), st.st_mtime_ns, st.st_size)
+
+
+@functools.lru_cache(maxsize=64)
+def _file_digest(path: str, mtime_ns: int, size: int) -> str:
+    """Hash once per file version (campaigns ask for every job's key many times)."""
+    import hashlib
+    with open(path, "rb") as f:
+        return hashlib.sha256(f.read()).hexdigest()[:16]
 
 
 def needs_bullet(opts: EpisodeOptions) -> bool:

@@ -80,3 +80,15 @@ def test_truncated_results_line_is_ignored(tmp_path):
     results = tmp_path / "r.jsonl"
     results.write_text('{"key": "duo/0/x", "outcome": "success"}\n{"key": "duo/1/x", "outc')
     assert list(load_results(results)) == ["duo/0/x"]
+
+
+def test_key_names_the_weights_so_retrained_nets_are_not_resumed(tmp_path):
+    from bulletnav.experiments.campaign import Job
+    a, b = tmp_path / "a.safetensors", tmp_path / "b.safetensors"
+    a.write_bytes(b"weights one")
+    b.write_bytes(b"weights two")
+    net = EpisodeOptions(navigator="reactive", robot="point", sonar="ideal")
+    key = lambda path: Job(WORLD, 0, EpisodeOptions(**{**net.as_dict(), "model": str(path)})).key
+    assert key(a) != key(b)
+    assert Job(WORLD, 0, net).key == Job(WORLD, 0, net).key  # shipped weights: stable
+    assert Job(WORLD, 0, OPTS).key != Job(WORLD, 1, OPTS).key
