@@ -11,8 +11,10 @@ Episodes: every task of n_worlds random worlds drawn for aggregation alone
 (core/worldgen.benchmark_worlds with a seed derived from --seed, never the
 benchmark's own seed; lab-style worlds for the tricycle), run by loop-H's
 experiments/episode.run_episode with the options of the net's paper setting:
-point robot with the ideal sonar (reactive, context), or the kinematic
-tricycle with the realistic sonar and odometry (what the lab net meets).
+point robot with the ideal sonar (reactive, context), or the laboratory's
+setting for the tricycle (PyBullet dynamics with wheel slip, realistic sonar
+on corrugated objects, odometry) in random lab-style worlds (not the 7 lab
+worlds: those stay the test).
 
 Labels: the teacher navigator (navigators/teacher.py) is run in the shadow
 of the net, on the same observations the net had at each step, in order, so
@@ -39,20 +41,31 @@ KEEP_LAST, KEEP_SPREAD = 20, 30  # rows kept per episode (kept_steps)
 
 
 def aggregation_worlds(kind: str, seed: int, n_worlds: int = N_WORLDS) -> list:
+    """Random worlds for the aggregation episodes. For the tricycle, half are
+    lab-style cartons and cylinders and half have long cartons (0.6-2.4 m):
+    the lab's walls, corridors and corners, which cartons alone never make,
+    are where the net failed most."""
+    import dataclasses
+
     from bulletnav.core.worldgen import benchmark_worlds, lab_config
 
-    world_seed = int(np.random.SeedSequence([seed, AGGREGATION_SEED_SALT]).generate_state(1)[0])
-    if kind == "tricycle":
-        return benchmark_worlds(world_seed, n=n_worlds, tasks=6, config=lab_config())
-    return benchmark_worlds(world_seed, n=n_worlds, tasks=10)
+    world_seed, wall_seed = (int(s) for s in np.random.SeedSequence(
+        [seed, AGGREGATION_SEED_SALT]).generate_state(2))
+    if kind != "tricycle":
+        return benchmark_worlds(world_seed, n=n_worlds, tasks=10)
+    walls = dataclasses.replace(lab_config(), box_length=(0.6, 2.4), box_width=(0.3, 0.6),
+                                name_prefix="labwall")
+    half = (n_worlds + 1) // 2
+    return (benchmark_worlds(world_seed, n=half, tasks=6, config=lab_config())
+            + benchmark_worlds(wall_seed, n=n_worlds - half, tasks=6, config=walls))
 
 
 def episode_options(kind: str, model: str):
     from bulletnav.experiments.options import EpisodeOptions
 
-    if kind == "tricycle":
-        return EpisodeOptions(navigator="context", robot="tricycle", dynamics="kinematic",
-                              sonar="realistic", pose="odometry", model=model)
+    if kind == "tricycle":  # the laboratory's setting (Table 5 experiment), in other worlds
+        return EpisodeOptions(navigator="context", robot="tricycle", dynamics="bullet",
+                              sonar="realistic", pose="odometry", slip=True, model=model)
     return EpisodeOptions(navigator=kind, robot="point", sonar="ideal", model=model)
 
 
@@ -94,14 +107,19 @@ def label_episode(kind: str, task, steps, opts) -> tuple[np.ndarray, np.ndarray]
     teacher = _teacher(kind, opts)
     teacher.reset(task)
     inputs, targets = [], []
-    for step, belief in zip(steps, _beliefs(task, steps, opts.resolved().pose)):
+    pose_source = opts.resolved().pose
+    for step, belief in zip(steps, _beliefs(task, steps, pose_source)):
         dx, dy = task.goal[0] - belief.x, task.goal[1] - belief.y
-        bearing = float(wrap_angle(math.atan2(dy, dx) - belief.theta))
-        teacher.decide(Observation(step.ranges, math.hypot(dx, dy), bearing, belief, task.goal))
+        gamma = math.atan2(dy, dx)
+        teacher.decide(Observation(step.ranges, math.hypot(dx, dy), float(wrap_angle(gamma - belief.theta)),
+                                   belief, task.goal))
         inputs.append(step.inputs)
         targets.append(teacher.last_outputs)
         if kind == "context":
             _follow_the_net(teacher.teacher, int(np.argmax(step.outputs)))
+        elif kind == "tricycle":  # the direction the net's steering moved the robot, goal frame
+            after = step.odom_pose if pose_source == "odometry" else step.true_pose
+            _follow_the_net(teacher.teacher.context, rep.direction_index(after.theta - gamma))
     keep = kept_steps(len(steps))
     return np.array(inputs, float)[keep].reshape(len(keep), -1), np.array(targets, float)[keep]
 

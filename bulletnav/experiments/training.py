@@ -139,7 +139,7 @@ def shipped_recipes() -> dict[str, "TrainRequest"]:
     collisions 53 % -> 20 -> 10 %."""
     r = {"reactive": TrainRequest("reactive", "rprop", PAPER_EPOCHS["reactive"], hidden=6),
          "context": TrainRequest("context", "rprop", PAPER_EPOCHS["context"], hidden=18, aggregate=3),
-         "tricycle": TrainRequest("tricycle", "rprop", PAPER_EPOCHS["tricycle"], hidden=18, aggregate=2),
+         "tricycle": TrainRequest("tricycle", "rprop", PAPER_EPOCHS["tricycle"], hidden=18, aggregate=3),
          "reactive-bpepoch": TrainRequest("reactive", "bpepoch", 4000, hidden=6),
          "reactive-bpstoch": TrainRequest("reactive", "bpstoch", 4000, hidden=6),
          "reactive-h2": TrainRequest("reactive", "rprop", 4000, hidden=2),
