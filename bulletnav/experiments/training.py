@@ -135,8 +135,11 @@ def shipped_recipes() -> dict[str, "TrainRequest"]:
     (experiments/aggregate.py), because the paper's recipe alone generalises
     poorly here. Measured on their aggregation episodes (see each file's
     metadata "aggregation"): context success 38 % -> 88 -> 86 -> 89 %,
-    collisions 44 % -> 1 -> 1 -> 2 %; tricycle success 43 % -> 80 -> 90 %,
-    collisions 53 % -> 20 -> 10 %."""
+    collisions 44 % -> 1 -> 1 -> 2 %; tricycle (lab setting, lab-style and
+    long-carton worlds) success 23 % -> 88 -> 87 -> 95 %, collisions
+    68 % -> 12 -> 13 -> 5 %; `bulletnav lab` (the 7 lab worlds, never used
+    for training) went from 13 % success without aggregation to 71 %.
+    5 rounds gave 93 % on the aggregation worlds but 66 % in the lab."""
     r = {"reactive": TrainRequest("reactive", "rprop", PAPER_EPOCHS["reactive"], hidden=6),
          "context": TrainRequest("context", "rprop", PAPER_EPOCHS["context"], hidden=18, aggregate=3),
          "tricycle": TrainRequest("tricycle", "rprop", PAPER_EPOCHS["tricycle"], hidden=18, aggregate=3),
