@@ -15,11 +15,15 @@ PHYSICS_DT = 1.0 / 240.0  # [s] PyBullet's default step, kept for stable contact
 
 
 @contextlib.contextmanager
-def _quiet_stdout() -> Iterator[None]:
-    """PyBullet prints its build banner from C; keep it off stdout (fd 1)."""
+def _quiet_stdout(to_null: bool = False) -> Iterator[None]:
+    """PyBullet prints from C (a build banner at import, "argv[0]=" at each
+    connect): keep it off stdout (fd 1), sending it to stderr or, for the
+    per-connect chatter that would litter progress bars, to /dev/null."""
     sys.stdout.flush()
     saved = os.dup(1)
-    os.dup2(2, 1)
+    target = os.open(os.devnull, os.O_WRONLY) if to_null else os.dup(2)
+    os.dup2(target, 1)
+    os.close(target)
     try:
         yield
     finally:
@@ -43,7 +47,7 @@ def connect(gui: bool = False, physics_dt: float = PHYSICS_DT):
     """A new BulletClient (DIRECT unless gui and a display is present)."""
     p, bullet_client = _import_pybullet()
     mode = p.GUI if gui and display_available() else p.DIRECT
-    with _quiet_stdout():
+    with _quiet_stdout(to_null=True):
         client = bullet_client.BulletClient(connection_mode=mode)
     client.resetSimulation()
     client.setGravity(0.0, 0.0, -9.81)
