@@ -9,7 +9,9 @@ union. The success rate of each round's net on those episodes is reported.
 
 Episodes: every task of n_worlds random worlds drawn for aggregation alone
 (core/worldgen.benchmark_worlds with a seed derived from --seed, never the
-benchmark's own seed; lab-style worlds for the tricycle), run by loop-H's
+benchmark's own seed; for the tricycle lab-style worlds, long cartons and
+orderly rows of cartons -- walls, corridors, S-turns, L corners from
+core/worldgen_orderly.py), run by loop-H's
 experiments/episode.run_episode with the options of the net's paper setting:
 point robot with the ideal sonar (reactive, context), or the laboratory's
 setting for the tricycle (PyBullet dynamics with wheel slip, realistic sonar
@@ -37,27 +39,34 @@ from bulletnav.core.interfaces import Observation
 
 AGGREGATION_SEED_SALT = 0xDA66  # aggregation worlds come from SeedSequence([seed, salt])
 N_WORLDS = 10
+N_ORDERLY = 2  # tricycle: worlds of each orderly kind (wall, corridor, turns, corner)
 KEEP_LAST, KEEP_SPREAD = 20, 30  # rows kept per episode (kept_steps)
 
 
-def aggregation_worlds(kind: str, seed: int, n_worlds: int = N_WORLDS) -> list:
+def aggregation_worlds(kind: str, seed: int, n_worlds: int = N_WORLDS,
+                       n_orderly: int = N_ORDERLY) -> list:
     """Random worlds for the aggregation episodes. For the tricycle, half are
-    lab-style cartons and cylinders and half have long cartons (0.6-2.4 m):
-    the lab's walls, corridors and corners, which cartons alone never make,
-    are where the net failed most."""
+    lab-style cartons and cylinders and half have long cartons (0.6-2.4 m);
+    then n_orderly worlds of each orderly kind (core/worldgen_orderly.py:
+    a long wall, a corridor 1.0-1.6 m wide, an S-turn, an L corner, rows of
+    touching cartons): the lab's walls, corridors and corners, which the
+    gap rule of the scattered generator never makes, are where the net
+    failed most."""
     import dataclasses
 
     from bulletnav.core.worldgen import benchmark_worlds, lab_config
+    from bulletnav.core.worldgen_orderly import orderly_worlds
 
-    world_seed, wall_seed = (int(s) for s in np.random.SeedSequence(
-        [seed, AGGREGATION_SEED_SALT]).generate_state(2))
+    world_seed, wall_seed, orderly_seed = (int(s) for s in np.random.SeedSequence(
+        [seed, AGGREGATION_SEED_SALT]).generate_state(3))
     if kind != "tricycle":
         return benchmark_worlds(world_seed, n=n_worlds, tasks=10)
     walls = dataclasses.replace(lab_config(), box_length=(0.6, 2.4), box_width=(0.3, 0.6),
                                 name_prefix="labwall")
     half = (n_worlds + 1) // 2
+    orderly = orderly_worlds(orderly_seed, n_each=n_orderly, tasks=6) if n_orderly else []
     return (benchmark_worlds(world_seed, n=half, tasks=6, config=lab_config())
-            + benchmark_worlds(wall_seed, n=n_worlds - half, tasks=6, config=walls))
+            + benchmark_worlds(wall_seed, n=n_worlds - half, tasks=6, config=walls) + orderly)
 
 
 def episode_options(kind: str, model: str):

@@ -135,11 +135,13 @@ def shipped_recipes() -> dict[str, "TrainRequest"]:
     (experiments/aggregate.py), because the paper's recipe alone generalises
     poorly here. Measured on their aggregation episodes (see each file's
     metadata "aggregation"): context success 38 % -> 88 -> 86 -> 89 %,
-    collisions 44 % -> 1 -> 1 -> 2 %; tricycle (lab setting, lab-style and
-    long-carton worlds) success 23 % -> 88 -> 87 -> 95 %, collisions
-    68 % -> 12 -> 13 -> 5 %; `bulletnav lab` (the 7 lab worlds, never used
-    for training) went from 13 % success without aggregation to 71 %.
-    5 rounds gave 93 % on the aggregation worlds but 66 % in the lab."""
+    collisions 44 % -> 1 -> 1 -> 2 %; tricycle (lab setting; lab-style,
+    long-carton and orderly worlds: 2 each of wall, corridor, S-turn and
+    L corner, 108 runs) success 26 % -> 94 -> 93 -> 94 %, collisions
+    69 % -> 6 -> 7 -> 6 %. `bulletnav lab` (the 7 lab worlds, never used for
+    training): 13 % success without aggregation, 71 % with lab-style and
+    long-carton worlds alone (5 rounds of those: 66 %), 82 % with the
+    orderly worlds added (Table 5 simulation row 78 % -> 89 %); ~11 min."""
     r = {"reactive": TrainRequest("reactive", "rprop", PAPER_EPOCHS["reactive"], hidden=6),
          "context": TrainRequest("context", "rprop", PAPER_EPOCHS["context"], hidden=18, aggregate=3),
          "tricycle": TrainRequest("tricycle", "rprop", PAPER_EPOCHS["tricycle"], hidden=18, aggregate=3),

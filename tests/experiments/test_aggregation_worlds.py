@@ -1,0 +1,14 @@
+"""The tricycle's aggregation worlds include the orderly kinds and never a test world."""
+from bulletnav.core.worldgen_orderly import KINDS
+from bulletnav.experiments.aggregate import aggregation_worlds
+from bulletnav.resources import worlds_dir
+
+
+def test_tricycle_aggregation_worlds_add_every_orderly_kind_and_no_lab_world():
+    worlds = aggregation_worlds("tricycle", 0, n_worlds=2, n_orderly=1)
+    names = [w.name for w in worlds]
+    assert [n.split("-")[1] for n in names[2:]] == list(KINDS)
+    tests = {p.stem for p in worlds_dir().glob("*.toml")}  # lab-1-scattered, sim-1-scatter, ...
+    assert len(tests) >= 16 and not tests & set(names)
+    assert all(len(w.tasks) == 6 for w in worlds)
+    assert aggregation_worlds("tricycle", 0, n_worlds=2, n_orderly=0) == worlds[:2]
