@@ -39,7 +39,8 @@ from bulletnav.core.interfaces import Observation
 
 AGGREGATION_SEED_SALT = 0xDA66  # aggregation worlds come from SeedSequence([seed, salt])
 N_WORLDS = 10
-N_ORDERLY = 2  # tricycle: worlds of each orderly kind (wall, corridor, turns, corner)
+N_ORDERLY = 2  # tricycle: worlds of each orderly kind (wall, corridor, turns, corner);
+# measured: 2 -> lab 82 % success, 3 -> 79 % (and the sim row 89 % vs 80 %)
 KEEP_LAST, KEEP_SPREAD = 20, 30  # rows kept per episode (kept_steps)
 
 
