@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import argparse
 import contextlib
-import json
 import math
 import os
 import sys
@@ -17,6 +16,7 @@ from pathlib import Path
 from typing import Any, Iterator
 
 from bulletnav.errors import UserError
+from bulletnav.fileio import atomic_write_bytes, atomic_write_text, dumps_json  # noqa: F401 (re-exported)
 
 EXIT_OK, EXIT_FAILURE, EXIT_BAD_INPUT = 0, 1, 2
 
@@ -54,23 +54,9 @@ def stdout_to_stderr() -> Iterator[None]:
 
 def emit_json(doc: Any) -> None:
     """Write one JSON document (sorted keys: same input, same bytes)."""
-    text = json.dumps(_clean(doc), sort_keys=True, indent=2) + "\n"
     stream = _Out.stream or sys.stdout
-    stream.write(text)
+    stream.write(dumps_json(doc))
     stream.flush()
-
-
-def _clean(value: Any) -> Any:
-    """JSON has no NaN/inf; numpy scalars become Python numbers."""
-    if isinstance(value, dict):
-        return {str(k): _clean(v) for k, v in value.items()}
-    if isinstance(value, (list, tuple)):
-        return [_clean(v) for v in value]
-    if hasattr(value, "item") and not isinstance(value, (str, bytes)):
-        value = value.item()
-    if isinstance(value, float) and not math.isfinite(value):
-        return None
-    return value
 
 
 def run_handler(args: argparse.Namespace) -> int:
@@ -152,18 +138,3 @@ def writable_path(path: str | Path, option: str) -> Path:
         raise UserError(f"{option} {p}: folder {parent} is not writable")
     return p
 
-
-def atomic_write_bytes(path: str | Path, data: bytes) -> None:
-    """Write via a temporary file and rename: nothing half-written."""
-    p = Path(path)
-    tmp = p.with_name(f".{p.name}.tmp{os.getpid()}")
-    try:
-        tmp.write_bytes(data)
-        os.replace(tmp, p)
-    finally:
-        if tmp.exists():
-            tmp.unlink()
-
-
-def atomic_write_text(path: str | Path, text: str) -> None:
-    atomic_write_bytes(path, text.encode("utf-8"))

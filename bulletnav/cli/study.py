@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import sys
 
+from bulletnav.fileio import dumps_json
 from bulletnav.cli.common import (EXIT_FAILURE, EXIT_OK, add_json, add_scheduler, add_seed,
                                   atomic_write_bytes, atomic_write_text, emit_json, positive_int)
 
@@ -49,9 +50,7 @@ def _surfaces(args) -> int:
     doc = run_study(base, quick=args.quick, workers=args.workers, results=out / "results.jsonl",
                     progress=not args.no_progress, scheduler=args.scheduler)
     text = markdown(doc)
-    from bulletnav.cli.common import _clean
-    import json
-    atomic_write_text(out / "surfaces.json", json.dumps(_clean(doc), sort_keys=True, indent=2) + "\n")
+    atomic_write_text(out / "surfaces.json", dumps_json(doc))
     atomic_write_text(out / "surfaces.md", "# Surfaces study\n\n" + text)
     atomic_write_bytes(out / "surfaces-rates.png", render_rates(doc["conditions"]))
     atomic_write_bytes(out / "surfaces-sweeps.png", render_sweeps(doc["conditions"]))

@@ -17,7 +17,6 @@ from __future__ import annotations
 
 import hashlib
 import json
-import math
 import multiprocessing as mp
 import os
 import sys
@@ -27,6 +26,8 @@ from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Callable, Iterator, Sequence
+
+from bulletnav.fileio import atomic_write_text, dumps_json
 
 from bulletnav.core import metrics
 from bulletnav.core.world import World
@@ -197,7 +198,7 @@ class _Journal:
 
     def append(self, row: dict) -> None:
         if self.file:
-            self.file.write(json.dumps(_finite(row), sort_keys=True) + "\n")
+            self.file.write(dumps_json(row, indent=None) + "\n")
             self.file.flush()
             os.fsync(self.file.fileno())
 
@@ -205,18 +206,6 @@ class _Journal:
         if self.file:
             self.file.close()
 
-
-def _finite(value):
-    """JSON holds no NaN/inf (inf clearance in an empty world -> null); numpy -> Python."""
-    if isinstance(value, dict):
-        return {str(k): _finite(v) for k, v in value.items()}
-    if isinstance(value, (list, tuple)):
-        return [_finite(v) for v in value]
-    if hasattr(value, "item") and not isinstance(value, (str, bytes)):
-        value = value.item()
-    if isinstance(value, float) and not math.isfinite(value):
-        return None
-    return value
 
 
 def _progress(total: int, done: int, enabled: bool, desc: str):
@@ -259,11 +248,7 @@ def run_campaign(jobs: Sequence[Job], workers: int | None = None,
 
 def _rewrite(path: str | Path, rows: list[dict]) -> None:
     """Temporary file then rename: the results file is never half-written."""
-    p = Path(path)
-    tmp = p.with_name(f".{p.name}.tmp{os.getpid()}")
-    tmp.write_text("".join(json.dumps(_finite(r), sort_keys=True) + "\n" for r in rows),
-                   encoding="utf-8")
-    os.replace(tmp, p)
+    atomic_write_text(path, "".join(dumps_json(r, indent=None) + "\n" for r in rows))
 
 
 def aggregate(runs: Sequence[dict]) -> dict:

@@ -11,10 +11,10 @@ out folder receives:
 """
 from __future__ import annotations
 
-import json
 from dataclasses import replace
 from pathlib import Path
 
+from bulletnav.fileio import atomic_write_text, dumps_json
 from bulletnav.experiments.campaign import aggregate, jobs_for, run_campaign, write_overview
 from bulletnav.experiments.paper import EXPERIMENT, PAPER, markdown_rows, shipped_worlds
 
@@ -23,17 +23,6 @@ LAB_ROW = "experiment"
 
 def lab_options(model: str = "", seed: int = 0):
     return replace(EXPERIMENT, model=model, seed=seed).resolved()
-
-
-def _write_atomic(path: Path, text: str) -> None:
-    tmp = path.with_name(f".{path.name}.tmp")
-    tmp.write_text(text, encoding="utf-8")
-    tmp.replace(path)
-
-
-def _dump(doc) -> str:
-    from bulletnav.experiments.campaign import _finite
-    return json.dumps(_finite(doc), sort_keys=True, indent=2) + "\n"
 
 
 def run_lab(out: Path, model: str = "", seed: int = 0, workers: int | None = None,
@@ -49,11 +38,11 @@ def run_lab(out: Path, model: str = "", seed: int = 0, workers: int | None = Non
         runs = write_overview(record_dir / "campaign.rrd", worlds, runs)
     (out / "runs").mkdir(exist_ok=True)
     for run in runs:
-        _write_atomic(out / "runs" / f"{run['world']}-task{run['task']:02d}.json", _dump(run))
+        atomic_write_text(out / "runs" / f"{run['world']}-task{run['task']:02d}.json", dumps_json(run))
     paper = [p for p in PAPER["5"] if p["label"] == LAB_ROW]
     doc = {**aggregate(runs), "label": "experiment (bulletnav lab)", "paper_label": LAB_ROW,
            "paper": paper[0], "options": opts.as_dict(), "worlds": [w.name for w in worlds]}
-    _write_atomic(out / "lab.json", _dump(doc))
+    atomic_write_text(out / "lab.json", dumps_json(doc))
     text = ("Laboratory experiment (paper section 6, Table 5 experiment row)\n\n"
             + markdown_rows([doc], paper)
             + f"\n\nodometry drift at the end: mean {doc['mean_final_drift']:.2f} m, "

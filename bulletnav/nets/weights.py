@@ -189,7 +189,7 @@ def _check_tensors(tensors: dict, spec: NetSpec, source: str) -> None:
 
 def save_weights(path: str | Path, net: NetWeights) -> None:
     """Write atomically (a temporary file, then rename)."""
-    from bulletnav.cli.common import atomic_write_bytes
+    from bulletnav.fileio import atomic_write_bytes
 
     atomic_write_bytes(path, to_bytes(net))
 

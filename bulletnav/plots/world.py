@@ -7,7 +7,6 @@ from __future__ import annotations
 
 import io
 import math
-import os
 from pathlib import Path
 
 import matplotlib.pyplot as plt
@@ -15,6 +14,7 @@ from matplotlib.lines import Line2D
 from matplotlib.patches import Circle, Patch, Polygon, Rectangle
 
 from bulletnav.core.world import World
+from bulletnav.fileio import atomic_write_bytes
 
 SURFACE_COLOUR = {"corrugated": "#c9a26b", "smooth": "#8fb3d9"}  # cardboard brown, steel blue
 SURFACE_EDGE = {"corrugated": "#6b4f2a", "smooth": "#2f5f8f"}
@@ -92,12 +92,5 @@ def render_world(world: World, dpi: int = 110) -> bytes:
 
 def draw_world(world: World, path: str | Path) -> Path:
     """Write the PNG of a world to path atomically; returns the path."""
-    p = Path(path)
-    tmp = p.with_name(f".{p.name}.tmp{os.getpid()}")
-    try:
-        tmp.write_bytes(render_world(world))
-        os.replace(tmp, p)
-    finally:
-        if tmp.exists():
-            tmp.unlink()
-    return p
+    atomic_write_bytes(path, render_world(world))
+    return Path(path)

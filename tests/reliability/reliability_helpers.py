@@ -9,18 +9,8 @@ from bulletnav.cli import main as _main
 
 BULLETNAV = str(Path(sys.executable).with_name("bulletnav"))
 
-WORLD = """name = "duo"
-arena = [4.0, 3.0]
-[[box]]
-center = [2.0, 1.5]
-size = [0.4, 0.8, 0.6]
-[[task]]
-start = [0.5, 1.5, 0.0]
-goal = [3.5, 1.6]
-[[task]]
-start = [0.5, 0.6, 0.0]
-goal = [3.5, 2.4]
-"""
+# one box between two tasks, shared with the other CLI test folders
+WORLD = (Path(__file__).resolve().parents[1] / "fixtures" / "duo.toml").read_text()
 POINT_TEACHER = ["--navigator", "teacher", "--robot", "point", "--sonar", "ideal"]
 
 

@@ -17,20 +17,9 @@ import pytest
 
 from bulletnav.experiments import campaign
 
-from reliability_helpers import POINT_TEACHER, cli
+from reliability_helpers import POINT_TEACHER, WORLD, cli
 
-WORLD3 = """name = "trio"
-arena = [4.0, 3.0]
-[[box]]
-center = [2.0, 1.5]
-size = [0.4, 0.8, 0.6]
-[[task]]
-start = [0.5, 1.5, 0.0]
-goal = [3.5, 1.6]
-[[task]]
-start = [0.5, 0.6, 0.0]
-goal = [3.5, 2.4]
-[[task]]
+WORLD3 = WORLD.replace('name = "duo"', 'name = "trio"') + """[[task]]
 start = [0.6, 2.5, 0.0]
 goal = [3.4, 0.5]
 """
