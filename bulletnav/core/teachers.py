@@ -23,9 +23,17 @@ the demands of the occupied sectors on either side of the best free sector
 (the compromise of section 3); ties again closest to the goal, then left.
 
 Context rule (Borenstein and Koren 1991, Slack 1993): the first time the
-goal direction is blocked the reactive choice sets a side, +1 (go left,
-counter-clockwise, keeping the object on the right) or -1; 180 deg counts as
-left. While the side is in force:
+goal direction is blocked a side is set, +1 (go left, counter-clockwise,
+keeping the object on the right) or -1, by the way round that is more open
+with the reach the side will be kept with (below): for each side, the first
+satisfying direction sweeping from the goal direction towards it (with none,
+the least shortfall in that order); the side whose direction satisfies the
+rule, then lies closer to the goal direction, wins and that direction is
+taken; on a tie, the reactive choice and its side (180 deg counts as left).
+Deciding on the plain reactive view made the teacher pick a side that the
+lookahead showed closed a step later and turn back (measured on the point
+benchmark, seeds 0..4: 92.4% -> 95.6% success together with the wound rule
+below). While the side is in force:
   * sectors count as occupied up to min(d_g, R_x + lookahead) (the point navigator uses
     its step, 0.2 m): the robot is about to move that far, and an object just
     beyond R_r would otherwise flicker in and out of view and undo the side;
@@ -39,8 +47,13 @@ left. While the side is in force:
     of Bug2): releasing as soon as the goal direction looks free made the
     teacher flip sides in front of the same object (measured: 58% success
     instead of 88-90% in closed loop);
-  * after a full turn (2 pi of accumulated turning of the motion) the other
-    side is tried, so the teacher cannot circle a pocket for ever.
+  * after the motion has turned a full turn *relative to the goal direction*
+    (2 pi accumulated over the changes of the chosen direction, goal frame)
+    the other side is tried, so the teacher cannot circle a pocket for ever.
+    Counting the world turning instead flipped sides half-way round a wide
+    cluster (the first turn away from the goal already costs up to pi): circling
+    an object that does not hold the goal turns the motion 2 pi in both frames,
+    going part-way round a cluster turns the goal bearing with the motion.
 """
 from __future__ import annotations
 
@@ -137,6 +150,17 @@ def swept_choice(need: np.ndarray, side: int, start: int = 0) -> int:
     return int(order[ok[0]] if len(ok) else order[int(np.argmin(short))])
 
 
+def open_side_choice(need: np.ndarray, reach: np.ndarray) -> int:
+    """First direction of a side decision: the side more open in `reach` (the view
+    with the lookahead), else the reactive choice on `need` (module docstring)."""
+    short = shortfall(reach)
+    firsts = [swept_choice(reach, side) for side in (1, -1)]
+    keys = [(short[k] > 0, _ABS_STEPS[k]) for k in firsts]
+    if keys[0] != keys[1]:
+        return firsts[int(keys[1] < keys[0])]
+    return reactive_choice(need)
+
+
 def side_of(k: int) -> int:
     """+1 for directions on the left (0 < angle <= 180 deg), -1 on the right, 0 ahead."""
     return 0 if k == 0 else (1 if k <= N_DIRECTIONS // 2 else -1)
@@ -171,14 +195,14 @@ class ContextTeacher:
         self.side = 0  # +1 keep going left, -1 right, 0 no decision in force
         self.hit_distance = np.inf  # [m] goal distance when the side was decided
         self.previous: int | None = None  # last direction, in the current goal frame
-        self.wound = 0.0  # [rad] world turning of the motion since the side was decided
+        self.wound = 0.0  # [rad] turning of the motion relative to the goal since the side was decided
 
     def choose(self, ranges: np.ndarray, goal_distance: float, turned: float = 0.0) -> int:
         """Output direction index (goal frame); updates the side decision.
         turned [rad]: how far the goal direction turned (ccw) since the last call."""
         k = self._choose(ranges, goal_distance, turned)
-        if self.side and self.previous is not None:
-            self.wound += float(wrap_angle((k - self.previous) * DIRECTION_STEP + turned))
+        if self.side and self.previous is not None:  # turning relative to the goal direction
+            self.wound += float(wrap_angle((k - self.previous) * DIRECTION_STEP))
         if abs(self.wound) >= self.max_wound:  # a full circle round the same place: try the other side
             self.side, self.hit_distance, self.wound = -self.side, float(goal_distance), 0.0
         self.previous = k
@@ -189,7 +213,7 @@ class ContextTeacher:
             need = colours(ranges, goal_distance, self.max_range)
             if shortfall(need)[0] <= 0:
                 return 0
-            k = reactive_choice(need)
+            k = open_side_choice(need, colours(ranges, goal_distance, self.max_range, self.lookahead))
             self.side, self.hit_distance, self.wound = side_of(k) or 1, float(goal_distance), 0.0
             return k
         need = colours(ranges, goal_distance, self.max_range, self.lookahead)
@@ -199,3 +223,4 @@ class ContextTeacher:
         prev = None if self.previous is None else direction_index(
             self.previous * DIRECTION_STEP - turned)
         return swept_choice(need, self.side, sweep_start(self.side, prev))
+

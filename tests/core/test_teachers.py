@@ -120,6 +120,51 @@ def test_context_teacher_keeps_its_side_until_the_goal_is_free():
     assert t.side == 0
 
 
+def only_direction(j):
+    """Blue all round but the two sectors flanking direction j: only j satisfies."""
+    r = np.full(24, BLUE_R)
+    r[[(2 * j - 1) % 24, 2 * j]] = np.inf
+    return r
+
+
+def test_new_side_goes_the_way_the_lookahead_shows_open():
+    # an object ahead; reactively -30 deg is as free as anything, but just beyond
+    # R_x (inside the 0.2 m lookahead) the right is closed down to -90 deg
+    r = np.full(24, np.inf)
+    r[[23, 0, 1]] = BLUE_R
+    r[19:23] = 1.1
+    assert T.ReactiveTeacher(RX).choose(r, 5.0) == 11
+    t = T.ContextTeacher(RX, lookahead=0.2)
+    assert t.choose(r, 5.0) == 2 and t.side == 1  # +60 deg beats -90 deg
+    # the same scene without the lookahead: both sides open, the reactive pick stands
+    t = T.ContextTeacher(RX)
+    assert t.choose(r, 5.0) == 11 and t.side == -1
+    # an even view (60 deg either way) keeps the reactive tie-break: left
+    even = np.full(24, np.inf)
+    even[[22, 23, 0, 1]] = BLUE_R
+    assert T.open_side_choice(T.colours(even, 5.0, RX), T.colours(even, 5.0, RX, 0.2)) == 2
+
+
+def test_a_full_turn_relative_to_the_goal_flips_the_side():
+    t = T.ContextTeacher(RX)
+    assert t.choose(only_direction(3), 5.0) == 3 and t.side == 1
+    # the motion turns +90 deg a step relative to the goal, round the same place
+    for j in (6, 9, 0):
+        assert t.choose(only_direction(j), 5.0) == j and t.side == 1
+    assert t.choose(only_direction(3), 5.0) == 3 and t.side == -1  # 2 pi: the other side
+    assert t.wound == 0.0 and t.hit_distance == 5.0
+
+
+def test_turning_of_the_goal_direction_alone_does_not_flip_the_side():
+    # going part-way round a cluster turns the goal bearing with the motion:
+    # the direction relative to the goal stays, so does the side (no 2 pi count)
+    t = T.ContextTeacher(RX)
+    assert t.choose(only_direction(2), 5.0) == 2
+    for _ in range(12):  # 12 x 0.6 rad > 2 pi of world turning
+        assert t.choose(only_direction(2), 5.0, turned=0.6) == 2
+    assert t.side == 1 and t.wound == 0.0
+
+
 def test_sweep_orders():
     assert list(T.sweep_order(1)[:3]) == [0, 1, 2]
     assert list(T.sweep_order(-1)[:3]) == [0, 11, 10]
