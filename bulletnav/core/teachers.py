@@ -28,12 +28,12 @@ keeping the object on the right) or -1, by the way round that is more open
 with the reach the side will be kept with (below): for each side, the first
 satisfying direction sweeping from the goal direction towards it (with none,
 the least shortfall in that order); the side whose direction satisfies the
-rule, then lies closer to the goal direction, wins and that direction is
+rule wins, else the one closer to the goal direction, and that direction is
 taken; on a tie, the reactive choice and its side (180 deg counts as left).
 Deciding on the plain reactive view made the teacher pick a side that the
 lookahead showed closed a step later and turn back (measured on the point
-benchmark, seeds 0..4: 92.4% -> 95.6% success together with the wound rule
-below). While the side is in force:
+benchmark, seeds 0..4, mean success: 92.0% before, 94.4% with this rule
+alone, 95.6% with the wound rule below). While the side is in force:
   * sectors count as occupied up to min(d_g, R_x + lookahead) (the point navigator uses
     its step, 0.2 m): the robot is about to move that far, and an object just
     beyond R_r would otherwise flicker in and out of view and undo the side;
