@@ -223,4 +223,3 @@ class ContextTeacher:
         prev = None if self.previous is None else direction_index(
             self.previous * DIRECTION_STEP - turned)
         return swept_choice(need, self.side, sweep_start(self.side, prev))
-
