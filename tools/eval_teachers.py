@@ -25,7 +25,6 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
-import json
 import sys
 from pathlib import Path
 
@@ -33,7 +32,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from bulletnav.core import worldgen  # noqa: E402
-from bulletnav.experiments.campaign import Job, aggregate, run_campaign  # noqa: E402
+from bulletnav.experiments.campaign import aggregate, jobs_for, run_campaign  # noqa: E402
 from bulletnav.experiments.paper import EXPERIMENT, POINT, SIMULATION  # noqa: E402
 from bulletnav.fileio import atomic_write_text, dumps_json  # noqa: E402
 
@@ -51,19 +50,15 @@ def world_sets() -> dict[str, tuple]:
     }
 
 
-def jobs(config, options, seed: int) -> list[Job]:
-    worlds = worldgen.benchmark_worlds(seed, config=config)
-    opts = dataclasses.replace(options, seed=seed).resolved()
-    return [Job(w, i, opts) for w in worlds for i in range(len(w.tasks))]
-
-
 def measure(seeds: list[int], workers: int | None, names: list[str]) -> list[dict]:
-    rows = []
+    rows, sets = [], world_sets()
     for name in names:
-        config, options = world_sets()[name]
+        config, options = sets[name]
         per_seed, runs = {}, []
         for seed in seeds:
-            got = run_campaign(jobs(config, options, seed), workers, None, True, f"{name} seed {seed}")
+            jobs = jobs_for(worldgen.benchmark_worlds(seed, config=config),
+                            dataclasses.replace(options, seed=seed).resolved())
+            got = run_campaign(jobs, workers, None, True, f"{name} seed {seed}")
             per_seed[str(seed)] = sum(r["outcome"] == "success" for r in got) / len(got)
             runs += got
         summary = {k: v for k, v in aggregate(runs).items() if k != "episodes"}

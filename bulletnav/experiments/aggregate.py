@@ -38,7 +38,7 @@ from bulletnav.core.geometry import Pose2, wrap_angle
 from bulletnav.core.interfaces import Observation
 
 AGGREGATION_SEED_SALT = 0xDA66  # aggregation worlds come from SeedSequence([seed, salt])
-N_WORLDS = {"tricycle": 20}  # random worlds per round; 10 for the point-robot nets
+N_WORLDS = {"reactive": 10, "context": 10, "tricycle": 20}  # random worlds per round
 N_ORDERLY = 4  # tricycle: worlds of each orderly kind (wall, corridor, turns, corner)
 # Tricycle, measured on held-out validation worlds (orderly seeds 1000, 1001 and
 # lab-style seed 7 in the lab setting, 244 runs): 10 worlds + 2 orderly of each
@@ -62,7 +62,7 @@ def aggregation_worlds(kind: str, seed: int, n_worlds: int | None = None,
     from bulletnav.core.worldgen import benchmark_worlds, lab_config
     from bulletnav.core.worldgen_orderly import orderly_worlds
 
-    n_worlds = N_WORLDS.get(kind, 10) if n_worlds is None else n_worlds
+    n_worlds = N_WORLDS[kind] if n_worlds is None else n_worlds
     world_seed, wall_seed, orderly_seed = (int(s) for s in np.random.SeedSequence(
         [seed, AGGREGATION_SEED_SALT]).generate_state(3))
     if kind != "tricycle":

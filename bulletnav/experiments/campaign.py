@@ -207,7 +207,6 @@ class _Journal:
             self.file.close()
 
 
-
 def _progress(total: int, done: int, enabled: bool, desc: str):
     from tqdm import tqdm
     return tqdm(total=total, initial=done, file=sys.stderr, disable=not enabled,

@@ -134,14 +134,13 @@ def shipped_recipes() -> dict[str, "TrainRequest"]:
     context and tricycle nets add rounds of dataset aggregation
     (experiments/aggregate.py), because the paper's recipe alone generalises
     poorly here. Measured on their aggregation episodes (see each file's
-    metadata "aggregation"): context success 38 % -> 88 -> 86 -> 89 %,
-    collisions 44 % -> 1 -> 1 -> 2 %; tricycle (lab setting; lab-style,
-    long-carton and orderly worlds: 2 each of wall, corridor, S-turn and
-    L corner, 108 runs) success 26 % -> 94 -> 93 -> 94 %, collisions
-    69 % -> 6 -> 7 -> 6 %. `bulletnav lab` (the 7 lab worlds, never used for
-    training): 13 % success without aggregation, 71 % with lab-style and
-    long-carton worlds alone (5 rounds of those: 66 %), 82 % with the
-    orderly worlds added (Table 5 simulation row 78 % -> 89 %); ~11 min."""
+    metadata "aggregation"): context success 32 % -> 82 -> 86 -> 86 %,
+    collisions 54 % -> 11 -> 3 -> 2 %; tricycle (lab setting; per round 20
+    lab-style and long-carton worlds and 4 each of wall, corridor, S-turn and
+    L corner, 216 runs) success 14 % -> 94 -> 95 -> 96 %, collisions
+    81 % -> 6 -> 4 -> 3 %. `bulletnav lab` (the 7 lab worlds, never trained
+    on): 8 % success without aggregation, 84 % with it (how the round sizes
+    were chosen: experiments/aggregate.py); ~13 min on one core."""
     r = {"reactive": TrainRequest("reactive", "rprop", PAPER_EPOCHS["reactive"], hidden=6),
          "context": TrainRequest("context", "rprop", PAPER_EPOCHS["context"], hidden=18, aggregate=3),
          "tricycle": TrainRequest("tricycle", "rprop", PAPER_EPOCHS["tricycle"], hidden=18, aggregate=3),
