@@ -13,7 +13,7 @@ import pytest
 
 import bulletnav
 from bulletnav.cli import build_parser
-from bulletnav.cli import main as _main
+from exit_code import cli as main
 
 BULLETNAV = str(Path(sys.executable).with_name("bulletnav"))
 ROOT = Path(__file__).resolve().parents[2]
@@ -21,13 +21,6 @@ FIG5D = ROOT / "tests" / "fixtures" / "fig5d.toml"
 # the commands that draw random numbers (README "What it does" lists the same)
 SEEDED = {"world random", "sonar study", "data", "train", "run", "eval", "lab", "paper", "study surfaces",
           "suite make"}
-
-
-def main(argv):
-    try:
-        return _main([str(a) for a in argv])
-    except SystemExit as stop:
-        return stop.code
 
 
 def leaves(parser: argparse.ArgumentParser, prefix: str = "") -> dict[str, argparse.ArgumentParser]:

@@ -6,17 +6,10 @@ from pathlib import Path
 
 import pytest
 
-from bulletnav.cli import main as _main
+from exit_code import cli as main
 
 BULLETNAV = str(Path(sys.executable).with_name("bulletnav"))
 
-
-def main(argv):
-    """Exit code of `bulletnav argv` in-process (argparse errors exit via SystemExit)."""
-    try:
-        return _main(argv)
-    except SystemExit as stop:
-        return stop.code
 
 # one box between two tasks, shared with the other CLI test folders
 WORLD = (Path(__file__).resolve().parents[1] / "fixtures" / "duo.toml").read_text()

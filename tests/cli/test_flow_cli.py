@@ -5,6 +5,7 @@ from pathlib import Path
 import pytest
 
 from bulletnav.cli import main
+from exit_code import cli
 
 FIG5D = str(Path(__file__).parents[1] / "fixtures" / "fig5d.toml")
 
@@ -38,10 +39,7 @@ def test_a_wider_robot_stands_in_fewer_cells(tmp_path, capfd):
     (["--goal", "7", "3", "--model", "/no/such.safetensors", "--navigator", "context"], "--model"),
 ])
 def test_bad_input_is_one_line_exit_2(tmp_path, capfd, argv, needle):
-    try:
-        code = main(["flow", FIG5D, "--out", str(tmp_path / "f.png"), *argv])
-    except SystemExit as stop:  # argparse errors
-        code = stop.code
+    code = cli(["flow", FIG5D, "--out", str(tmp_path / "f.png"), *argv])
     err = capfd.readouterr().err.strip()
     assert code == 2
     assert needle in err and len(err.splitlines()) == 1

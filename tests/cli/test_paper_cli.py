@@ -6,7 +6,7 @@ from pathlib import Path
 
 import pytest
 
-from bulletnav.cli import main as _main
+from exit_code import cli as main
 
 BULLETNAV = str(Path(sys.executable).with_name("bulletnav"))
 ROW_KEYS = {"label", "runs", "success_rate", "collision_rate", "failure_rate",
@@ -16,13 +16,6 @@ RECIPES_4 = {"reactive (RPROP)": "paper", "context sensitive (RPROP)": "aggregat
              "context sensitive (RPROP), paper recipe": "paper",
              "context sensitive (RPROP), paper recipe, 0.06 m steps": "paper", "teacher (rules)": "rules",
              "VFH": "rules", "potential field": "rules", "straight to goal": "rules"}
-
-
-def main(argv):
-    try:
-        return _main(argv)
-    except SystemExit as stop:
-        return stop.code
 
 
 def test_quick_table4_json_is_pure_and_shaped():

@@ -7,19 +7,12 @@ from pathlib import Path
 
 import pytest
 
-from bulletnav.cli import main as _main
 from bulletnav.core.world.loader import load_world
 from bulletnav.runner.journal import HEADER_LINE
+from exit_code import cli as main
 
 DUO = Path(__file__).resolve().parents[1] / "fixtures" / "duo.toml"
 POINT_TEACHER = ["--navigator", "teacher", "--robot", "point", "--sonar", "ideal", "--dynamics", "kinematic"]
-
-
-def main(argv):
-    try:
-        return _main([str(a) for a in argv])
-    except SystemExit as stop:
-        return stop.code
 
 
 def resumed_lines(err: str) -> list[str]:

@@ -8,6 +8,7 @@ from pathlib import Path
 import pytest
 
 from bulletnav.cli import main
+from exit_code import cli
 
 BULLETNAV = str(Path(sys.executable).with_name("bulletnav"))
 
@@ -59,10 +60,7 @@ def test_human_output_without_json(capfd):
     (["straight", "--speed", "0.3"], "--distance"),
 ])
 def test_bad_values_exit_2_with_one_line(args, needle, capfd):
-    try:
-        code = main(["robot", *args])
-    except SystemExit as stop:
-        code = stop.code
+    code = cli(["robot", *args])
     captured = capfd.readouterr()
     assert code == 2
     assert captured.out == ""

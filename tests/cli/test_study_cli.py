@@ -4,6 +4,7 @@ import json
 import pytest
 
 from bulletnav.cli import main
+from exit_code import cli
 
 
 def test_quick_study_writes_everything(tmp_path, capfd):
@@ -27,10 +28,7 @@ def test_quick_study_writes_everything(tmp_path, capfd):
 @pytest.mark.parametrize("argv, needle", [(["--workers", "0"], "--workers"),
                                           (["--navigator", "reactive"], "--navigator")])
 def test_bad_options_exit_2(tmp_path, capfd, argv, needle):
-    try:
-        code = main(["study", "surfaces", "--out", str(tmp_path), *argv])
-    except SystemExit as stop:
-        code = stop.code
+    code = cli(["study", "surfaces", "--out", str(tmp_path), *argv])
     err = capfd.readouterr().err.strip()
     assert code == 2 and needle in err and len(err.splitlines()) == 1
 

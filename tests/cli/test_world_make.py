@@ -6,16 +6,9 @@ import pytest
 from bulletnav.cli import main
 from bulletnav.cli.world_make import random_text
 from bulletnav.core.world.loader import parse_world, world_problems
+from exit_code import cli as _run
 
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
-
-
-def _run(argv) -> int:
-    """main()'s exit code; argparse errors leave through SystemExit(2)."""
-    try:
-        return main(argv)
-    except SystemExit as exit_:
-        return exit_.code
 
 
 def _one_error_line(err: str) -> str:

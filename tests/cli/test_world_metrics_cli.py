@@ -2,17 +2,10 @@
 import json
 from pathlib import Path
 
-from bulletnav.cli import main
 from bulletnav.core.world.loader import load_world
+from exit_code import cli as _run
 
 ROOT = Path(__file__).resolve().parents[2]
-
-
-def _run(argv) -> int:
-    try:
-        return main([str(a) for a in argv])
-    except SystemExit as stop:
-        return int(stop.code)
 
 
 def test_json_has_one_record_per_world_and_task(capfd):

@@ -9,7 +9,6 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pytest
 
-from bulletnav.cli import main as _main
 from bulletnav.core.metrics import wilson_interval
 from bulletnav.core.world.loader import load_world
 from bulletnav.learning.table1 import table1
@@ -19,17 +18,11 @@ from bulletnav.plots.paper import bars_figure, curves_figure, table1_curves, tab
 from bulletnav.plots.save import figure_bytes
 from bulletnav.plots.sonar import gap_figure
 from bulletnav.studies.flow import compute_flow
+from exit_code import cli as main
 
 FIXTURES = Path(__file__).parents[1] / "fixtures"
 FIG5D = FIXTURES / "fig5d.toml"
 MAGIC = {"png": (b"\x89PNG\r\n\x1a\n",), "svg": (b"<?xml", b"<svg"), "pdf": (b"%PDF",)}
-
-
-def main(argv):
-    try:
-        return _main(argv)
-    except SystemExit as stop:
-        return stop.code
 
 
 def is_format(data: bytes, fmt: str) -> bool:
