@@ -24,6 +24,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+from scipy.ndimage import distance_transform_edt
 
 from bulletnav.core.arrays import BoolArray, FloatArray
 
@@ -151,18 +152,11 @@ class CostConfig:
 
 def obstacle_distance(occupied: BoolArray, cell: float, reach: float) -> FloatArray:
     """[m] distance from each cell centre to the nearest occupied cell centre, exact up to
-    `reach`, inf beyond (a dilation by every offset within reach)."""
-    n = int(math.floor(reach / cell))
-    out = np.full(occupied.shape, math.inf)
-    nx, ny = occupied.shape
-    for di in range(-n, n + 1):
-        for dj in range(-n, n + 1):
-            dist = cell * math.hypot(di, dj)
-            if dist > reach:
-                continue
-            src = occupied[max(0, -di):nx - max(0, di), max(0, -dj):ny - max(0, dj)]
-            view = out[max(0, di):nx - max(0, -di), max(0, dj):ny - max(0, -dj)]
-            np.minimum(view, np.where(src, dist, math.inf), out=view)
+    `reach`, inf beyond (one Euclidean distance transform of the free cells)."""
+    if not occupied.any():
+        return np.full(occupied.shape, math.inf)
+    out = cell * np.asarray(distance_transform_edt(~occupied), float)
+    out[out > reach] = math.inf
     return out
 
 

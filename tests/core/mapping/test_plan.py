@@ -69,6 +69,19 @@ def test_cost_grid_inflates_by_the_radius_and_opens_round_the_robot():
     assert opened[10, 12] == 20.0 and math.isinf(opened[10, 10])  # the obstacle itself stays
 
 
+def test_obstacle_distance_is_the_brute_force_minimum_on_any_grid():
+    rng = np.random.default_rng(3)
+    for shape, reach in [((4, 3), 2.0), ((30, 17), 0.55), ((1, 9), 0.3)]:  # reach beyond the grid too
+        occupied = rng.random(shape) < 0.15
+        occupied[0, 0] = True
+        cells = np.argwhere(occupied)
+        ii, jj = np.indices(shape)
+        brute = np.min(np.hypot(ii[..., None] - cells[:, 0], jj[..., None] - cells[:, 1]), axis=-1) * 0.1
+        brute[brute > reach] = math.inf
+        assert np.allclose(obstacle_distance(occupied, 0.1, reach), brute, rtol=0, atol=1e-12)
+    assert np.isinf(obstacle_distance(np.zeros((3, 3), bool), 0.1, 1.0)).all()
+
+
 def test_shortcut_keeps_the_corners_and_never_crosses_dearer_cells():
     free = np.ones((12, 12))
     path = astar(free, (0, 0), (11, 7), 1.0)
