@@ -7,6 +7,8 @@ difficulty); the same seed gives the same bytes. --json: {"out", "seed",
 show: DIR --out FILE draws one world per family x tier.
 plot: RESULTS.json... --out FILE draws success against difficulty, one curve
 per `eval --suite --json` document (labelled by its navigator).
+prune: DIR --results FILE removes the tasks the oracle's runs did not succeed on
+(to DIR/infeasible.csv; cli/suite_prune.py).
 """
 from __future__ import annotations
 
@@ -23,6 +25,7 @@ from bulletnav.cli.common import (
     plot_path,
     positive_int,
 )
+from bulletnav.cli.suite_prune import add_prune
 from bulletnav.core.world.loader import dump_world
 from bulletnav.core.world.suite import make_suite, suite_csv, tier_means
 from bulletnav.core.world.suite_families import FAMILIES
@@ -30,9 +33,9 @@ from bulletnav.errors import UserError
 
 
 def register(sub) -> None:
-    suite = sub.add_parser("suite", help="the graded benchmark: make, show, plot")
+    suite = sub.add_parser("suite", help="the graded benchmark: make, show, plot, prune")
     ssub = suite.add_subparsers(dest="suite_command", metavar="ACTION", parser_class=type(suite),
-                                help="make, show or plot")
+                                help="make, show, plot or prune")
     ssub.required = True
     make = ssub.add_parser("make", help="write the graded suite: 9 families x 3 tiers of worlds")
     add_seed(make)
@@ -53,6 +56,7 @@ def register(sub) -> None:
     plot.add_argument("--out", required=True, metavar="FILE", help="picture to write (.png, .svg, .pdf)")
     add_json(plot)
     plot.set_defaults(func=plot_command)
+    add_prune(ssub)
 
 
 def _families(text: str) -> tuple[str, ...]:
