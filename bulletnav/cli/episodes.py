@@ -75,9 +75,7 @@ def add_nav_options(parser: argparse.ArgumentParser) -> None:
                             + (NAVIGATOR_NOTE if name == "navigator" else ""))
     parser.add_argument("--model", metavar="FILE", default="",
                         help="weights file (default: the shipped ones for navigator and robot)")
-    parser.add_argument("--variant", metavar="NAME", default="",
-                        help="a shipped net by name instead of the default one (e.g. context-paper, "
-                             f"oracle-taught; docs/spec.md 2.4; known: {', '.join(sorted(SHIPPED))})")
+    add_variant(parser)
     add_urdf(parser)
     parser.add_argument("--multipath", type=nonneg_int, default=2, metavar="N",
                         help=f"specular bounces the realistic sonar traces, 0..{MAX_MULTIPATH} "
@@ -93,6 +91,13 @@ def add_nav_options(parser: argparse.ArgumentParser) -> None:
                              f"{CONTEXT_STEP:g} for the others)")
     add_point_radius(parser)
     add_seed(parser)
+
+
+def add_variant(parser: argparse.ArgumentParser) -> None:
+    """--variant NAME (run, eval, lab); EpisodeOptions._check_variant says what fits."""
+    parser.add_argument("--variant", metavar="NAME", default="",
+                        help="a shipped net by name instead of the default one (e.g. context-paper, "
+                             f"oracle-taught; docs/spec.md 2.4; known: {', '.join(sorted(SHIPPED))})")
 
 
 def register(sub) -> None:
@@ -130,6 +135,7 @@ def register(sub) -> None:
     lab.add_argument("--recipe", choices=tuple(LAB_RECIPES), default=DEFAULT_RECIPE,
                      help="which shipped tricycle net: paper (the paper's budget of demonstrations) or "
                           f"aggregated (with dataset aggregation); default {DEFAULT_RECIPE}")
+    add_variant(lab)
     add_seed(lab)
     _add_campaign_options(lab)
     add_json(lab)
@@ -341,7 +347,14 @@ def _lab(args) -> int:
     if args.navigator != "context" and args.recipe != DEFAULT_RECIPE:
         raise UserError(f"--recipe {args.recipe}: picks the context navigator's net; "
                         f"--navigator {args.navigator} has none")
-    check_urdf_option(lab_options(args.model, args.seed, args.urdf, args.navigator))
+    if args.variant and args.recipe != DEFAULT_RECIPE:
+        raise UserError(f"--variant {args.variant}: picks a shipped net; so does --recipe {args.recipe}: "
+                        "give one of them")
+    try:
+        opts = lab_options(args.model, args.seed, args.urdf, args.navigator, variant=args.variant)
+    except ValueError as err:  # EpisodeOptions._check_variant: --variant with --model, or a net that does not fit
+        raise UserError(str(err)) from None
+    check_urdf_option(opts)
     if args.model:
         check_model(lab_options(args.model, args.seed, navigator=args.navigator))
     out = output_dir(args.out, "--out")  # only now that the input is checked
@@ -350,7 +363,7 @@ def _lab(args) -> int:
     doc, text = run_lab(out, model=args.model, seed=args.seed, workers=args.workers,
                         record_dir=record_dir, progress=not args.no_progress,
                         on_resume=_resumed(out / RESULTS_NAME), urdf=args.urdf, navigator=args.navigator,
-                        recipe="" if args.model else args.recipe)
+                        recipe="" if args.model else args.recipe, variant=args.variant)
     _say(text, args.json)
     if args.json:
         emit_json(doc)

@@ -2,7 +2,8 @@
 
 A shipped tricycle net (36-18-7; `recipe`: "aggregated", the default, is
 trained with dataset aggregation, "paper" on the paper's budget of designed
-demonstrations, LAB_RECIPES; or another tricycle navigator: --navigator,
+demonstrations, LAB_RECIPES; any shipped tricycle net by name: --variant,
+e.g. oracle-taught; or another tricycle navigator: --navigator,
 e.g. the privileged oracle, the upper bound) drives the URDF tricycle in PyBullet
 through every task of the 7 worlds/lab-*.toml (38 runs), hearing a realistic
 sonar off corrugated objects, with wheel slip, navigating by odometry. The
@@ -22,6 +23,7 @@ from bulletnav.navigators.registry import label
 from bulletnav.runner.campaign import run_campaign, summarize, write_overview
 from bulletnav.runner.jobs import jobs_for
 from bulletnav.studies.paper import EXPERIMENT, PAPER, markdown_rows, shipped_worlds
+from bulletnav.studies.paper import recipe as net_recipe
 
 LAB_ROW = "experiment"
 RESULTS_NAME = "results.jsonl"  # the lab's journal in its --out folder
@@ -30,9 +32,11 @@ DEFAULT_RECIPE = "aggregated"
 
 
 def lab_options(model: str = "", seed: int = 0, urdf: str = "", navigator: str = "context",
-                recipe: str = DEFAULT_RECIPE):
-    """The lab's options; `recipe` picks the shipped net of the context navigator (LAB_RECIPES)."""
-    variant = LAB_RECIPES[recipe] if recipe and not model and navigator == EXPERIMENT.navigator else ""
+                recipe: str = DEFAULT_RECIPE, variant: str = ""):
+    """The lab's options; `variant` names a shipped net, else `recipe` picks the context
+    navigator's (LAB_RECIPES). A variant that does not fit is EpisodeOptions' ValueError."""
+    if not variant:
+        variant = LAB_RECIPES[recipe] if recipe and not model and navigator == EXPERIMENT.navigator else ""
     return replace(EXPERIMENT, model=model, seed=seed, urdf=urdf, navigator=navigator,
                    variant=variant).resolved()
 
@@ -40,15 +44,16 @@ def lab_options(model: str = "", seed: int = 0, urdf: str = "", navigator: str =
 def run_lab(out: Path, model: str = "", seed: int = 0, workers: int | None = None,
             record_dir: Path | None = None, progress: bool = True,
             worlds=None, on_resume=None, urdf: str = "", navigator: str = "context",
-            recipe: str = DEFAULT_RECIPE) -> tuple[dict, str]:
+            recipe: str = DEFAULT_RECIPE, variant: str = "") -> tuple[dict, str]:
     """Run the 38 lab runs (or every task of `worlds`) with the shipped net of
-    `recipe` ("" with `model`; "rules" for a navigator without a net); (summary
+    `recipe` ("" with `model`; "rules" for a navigator without a net) or the
+    shipped net named `variant` (its recipe read from its weights); (summary
     JSON, markdown beside the paper's row). on_resume: as run_campaign's (runs
     taken from results.jsonl)."""
     worlds = list(worlds) if worlds is not None else shipped_worlds("lab")
-    opts = lab_options(model, seed, urdf, navigator, recipe)
+    opts = lab_options(model, seed, urdf, navigator, recipe, variant)
     net = navigator == EXPERIMENT.navigator
-    recipe = recipe if net else "rules"
+    recipe = net_recipe(opts) if variant else recipe if net else "rules"
     jobs = jobs_for(worlds, opts, record_dir)
     runs = run_campaign(jobs, workers, results=out / RESULTS_NAME, progress=progress, desc="lab",
                         on_resume=on_resume)
@@ -59,7 +64,7 @@ def run_lab(out: Path, model: str = "", seed: int = 0, workers: int | None = Non
         atomic_write_text(out / "runs" / f"{run['world']}-task{run['task']:02d}.json", dumps_json(run))
     paper = [p for p in PAPER["5"] if p["label"] == LAB_ROW]
     who = "" if net else f", {label(navigator)}"
-    who += f", {recipe} recipe" if recipe == "paper" else ""
+    who += f", variant {variant}" if variant else f", {recipe} recipe" if recipe == "paper" else ""
     doc = {**summarize(runs), "label": f"experiment (bulletnav lab{who})", "paper_label": LAB_ROW,
            "recipe": recipe,
            "paper": paper[0], "options": opts.as_dict(), "worlds": [w.name for w in worlds]}

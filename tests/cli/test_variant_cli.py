@@ -44,3 +44,32 @@ def test_bad_variant_is_one_line(world, capsys, extra, words):
 def test_variant_for_a_rule_navigator_is_refused(world, capsys):
     assert main(["run", world, "--navigator", "teacher", "--robot", "point", "--variant", "context"]) == 2
     assert "takes no weights" in capsys.readouterr().err
+
+
+def test_lab_variant_drives_the_named_net(tmp_path, capfd, monkeypatch):
+    """`lab --variant oracle-taught` end to end on the two-task world (the lab's worlds
+    swapped for it): the variant's weights drive, the label and recipe say so."""
+    from bulletnav.core.world.loader import parse_world
+    from bulletnav.runner.episode import model_digest
+    from bulletnav.studies.lab import lab_options
+    monkeypatch.setattr("bulletnav.studies.lab.shipped_worlds", lambda name: [parse_world(WORLD, "duo.toml")])
+    argv = ["lab", "--workers", "1", "--no-progress", "--out", tmp_path / "o", "--json"]
+    assert main([*argv, "--variant", "oracle-taught"]) in (0, 1)  # 1: a run that did not succeed
+    doc = json.loads(capfd.readouterr().out)
+    assert doc["runs"] == 2 and doc["options"]["variant"] == "oracle-taught"
+    assert doc["label"] == "experiment (bulletnav lab, variant oracle-taught)" and doc["recipe"] == "aggregated"
+    digest = model_digest(lab_options(variant="oracle-taught"))
+    assert {e["model_digest"] for e in doc["episodes"]} == {digest} != {model_digest(lab_options())}
+
+
+@pytest.mark.parametrize("extra, words", [
+    (["--variant", "nonesuch"], "no shipped tricycle net"),
+    (["--variant", "oracle-taught", "--recipe", "paper"], "--recipe paper"),
+    (["--variant", "oracle-taught", "--navigator", "teacher"], "takes no weights"),
+    (["--variant", "oracle-taught", "--model", __file__], "not both"),
+])
+def test_bad_lab_variant_is_one_line_and_writes_nothing(tmp_path, capsys, extra, words):
+    assert main(["lab", "--out", tmp_path / "o", *extra]) == 2
+    err = capsys.readouterr().err
+    assert words in err and len(err.strip().splitlines()) == 1, err
+    assert not (tmp_path / "o").exists()
