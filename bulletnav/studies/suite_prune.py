@@ -1,14 +1,15 @@
 """`suite prune`: the suite's tasks the oracle could not do, removed as infeasible.
 
-Issue 17 wants every task of the graded suite feasible, as checked by the
-oracle (the privileged planner) in the lab setting. The generator checks a
-C-space path; the oracle's own runs also meet slip, odometry and the footprint.
+Every task of the graded suite should be feasible, as checked by the oracle
+(the privileged planner) in the lab setting: the generator checks a C-space
+path; the oracle's own runs also meet slip, the footprint and its turning radius.
 prune_suite() is pure: suite.csv's text, infeasible.csv's text ("" when none)
 and the oracle's finished runs in; the new texts, the removed rows and the
 world files no kept row names out. Kept rows keep their bytes and order;
-infeasible.csv is suite.csv's columns plus `outcome`, earlier removals first,
-so pruning twice with the same runs changes nothing. A task with several runs
-is removed when any of them did not succeed.
+infeasible.csv is suite.csv's columns plus `outcome`, earlier removals first
+(one whose task is back in suite.csv is judged anew), so pruning twice with
+the same runs changes nothing. A task with several runs is removed when any
+of them did not succeed.
 """
 from __future__ import annotations
 
@@ -50,10 +51,10 @@ def prune_suite(suite_text: str, infeasible_text: str, runs: Sequence[Mapping[st
         raise PruneRefused(f"no finished oracle run of world {missing[0]['world']} task {missing[0]['task']} "
                            f"of suite.csv ({len(missing)} of {len(rows)} tasks have none)")
     kept = [r for r in rows if outcome[(r["world"], r["task"])] == "success"]
-    removed = [{**r, "outcome": outcome[(r["world"], r["task"])]} for r in rows if r not in kept]
-    earlier = _earlier(infeasible_text, header)
-    gone = {(r["world"], r["task"]) for r in removed}
-    listed = [r for r in earlier if (r["world"], r["task"]) not in gone] + removed
+    removed = [{**r, "outcome": outcome[(r["world"], r["task"])]} for r in rows
+               if outcome[(r["world"], r["task"])] != "success"]
+    in_suite = {(r["world"], r["task"]) for r in rows}  # a task back in suite.csv is judged anew
+    listed = [r for r in _earlier(infeasible_text, header) if (r["world"], r["task"]) not in in_suite] + removed
     names = {r["file"] for r in kept}
     dropped = tuple(dict.fromkeys(r["file"] for r in listed if r["file"] not in names))
     return Pruned(suite_csv=_text(header, kept), infeasible_csv=_text([*header, "outcome"], listed),

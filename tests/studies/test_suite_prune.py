@@ -36,6 +36,12 @@ def test_pruning_twice_changes_nothing():
     assert twice.removed == () and twice.kept == 1 and twice.dropped_files == ("b.toml",)
 
 
+def test_a_task_back_in_suite_csv_is_judged_anew():
+    once = prune_suite(SUITE, "", RUNS)
+    again = prune_suite(SUITE, once.infeasible_csv, [run("a", 0, "success"), run("a", 1, "success"), RUNS[2]])
+    assert again.suite_csv == f"{HEADER}\n{A0}\n{A1}\n" and again.infeasible_csv == f"{HEADER},outcome\n{B0},failure\n"
+
+
 def test_all_success_keeps_every_byte_and_an_empty_record():
     p = prune_suite(SUITE, "", [run("a", 0, "success"), run("a", 1, "success"), run("b", 0, "success")])
     assert p.suite_csv == SUITE and p.infeasible_csv == f"{HEADER},outcome\n" and p.dropped_files == ()
