@@ -4,18 +4,11 @@ import json
 
 import pytest
 
-from bulletnav.cli import main
 from bulletnav.cli.eval_suite import suite_folder
 from bulletnav.resources import worlds_dir
+from exit_code import cli as _run
 
 NAV = ["--navigator", "teacher", "--robot", "point", "--sonar", "ideal", "--workers", "1", "--no-progress"]
-
-
-def _run(argv) -> int:
-    try:
-        return main([str(a) for a in argv])
-    except SystemExit as stop:
-        return int(stop.code)
 
 
 @pytest.fixture(scope="module")

@@ -1,16 +1,9 @@
 """`bulletnav suite make|show`, run in-process."""
 import json
 
-from bulletnav.cli import main
+from exit_code import cli as _run
 
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
-
-
-def _run(argv) -> int:
-    try:
-        return main([str(a) for a in argv])
-    except SystemExit as stop:
-        return int(stop.code)
 
 
 def test_make_same_seed_same_bytes_then_show(capfd, tmp_path):
