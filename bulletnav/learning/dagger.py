@@ -37,7 +37,7 @@ import numpy.typing as npt
 
 from bulletnav.core import representation as rep
 from bulletnav.core.geometry import Pose2
-from bulletnav.core.interfaces import Observation
+from bulletnav.core.interfaces import N_SECTORS, STEER_ANGLES, Observation
 from bulletnav.core.params import DEMO_POINT_RADIUS, MAX_RANGE
 from bulletnav.core.world.generate import benchmark_worlds, lab_config
 from bulletnav.core.world.orderly import orderly_worlds
@@ -46,7 +46,7 @@ from bulletnav.learning.expert import cost_to_go, oracle_targets
 from bulletnav.navigators.rules.point import ReactiveTeacher, side_of
 from bulletnav.navigators.teacher import PointTeacherNavigator, TricycleTeacherNavigator
 from bulletnav.nets.dataset import TrainingSet, arrays_hash
-from bulletnav.nets.weights import save_weights
+from bulletnav.nets.weights import KIND_SHAPES, N_CONTEXT, save_weights
 from bulletnav.runner.episode import run_episode
 from bulletnav.runner.options import EpisodeOptions
 from bulletnav.runner.rig import goal_direction, observation
@@ -182,9 +182,13 @@ def kept_steps(n: int, last: int = KEEP_LAST, spread: int = KEEP_SPREAD) -> np.n
 
 
 def mirrored(kind: str, x: np.ndarray, t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Rows followed by their mirror images (as the generator does)."""
-    parts = [rep.mirror_inputs(x[:, :24])] + ([rep.mirror_context(x[:, 24:])] if kind != "reactive" else [])
-    mt = rep.mirror_steer(t) if kind == "tricycle" else rep.mirror_directions(t)
+    """Rows followed by their mirror images (as the generator does). The inputs are
+    blocks of 24 sector ranges (the sonar's; the map net's memory ranges after them)
+    and, but for the reactive net, the 12 context units last."""
+    n_ranges = KIND_SHAPES[kind][0] - (0 if kind == "reactive" else N_CONTEXT)
+    parts = [rep.mirror_inputs(x[:, k:k + N_SECTORS]) for k in range(0, n_ranges, N_SECTORS)]
+    parts += [rep.mirror_context(x[:, n_ranges:])] if kind != "reactive" else []
+    mt = rep.mirror_steer(t) if KIND_SHAPES[kind][1] == len(STEER_ANGLES) else rep.mirror_directions(t)
     return np.vstack([x, np.hstack(parts)]), np.vstack([t, mt])
 
 
