@@ -60,7 +60,7 @@ from bulletnav.studies.paper import markdown_rows
 WORLD_HELP = "a world file (.toml), or the name of a shipped world such as lab-1-scattered"
 # the privileged navigators, named so in the help: they see the true map, not only their sonar
 NAVIGATOR_NOTE = "".join(f"; {label(n)}: plans on the world's true map and follows the true pose"
-                         for n in NAVIGATORS if label(n) != n)
+                         for n in NAVIGATORS if n not in navigator_names(privileged=False))
 LAB_NAVIGATORS = navigator_names("tricycle", first="context")  # the lab drives the tricycle
 NAV_CHOICES = {"navigator": NAVIGATORS, "robot": ROBOTS, "dynamics": DYNAMICS, "sonar": SONARS, "pose": POSES}
 

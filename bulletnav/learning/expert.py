@@ -29,8 +29,8 @@ from scipy.sparse.csgraph import dijkstra
 from bulletnav.core.arrays import FloatArray
 from bulletnav.core.geometry import Pose2
 from bulletnav.core.interfaces import STEER_ANGLES
-from bulletnav.core.params import CONTROL_DT, TRICYCLE_SPEED
 from bulletnav.core.representation import encode_steer
+from bulletnav.core.robot.arcs import arc_points
 from bulletnav.core.robot.kinematics import TricycleParams
 from bulletnav.core.world.cspace import CSpace, cspace_grid
 from bulletnav.core.world.model import World
@@ -116,23 +116,6 @@ def _shifted(nx: int, ny: int, di: int, dj: int) -> tuple[tuple[slice, slice], t
     ja = slice(max(0, -dj), ny - max(0, dj))
     jb = slice(max(0, dj), ny - max(0, -dj))
     return (slice(0, nx - di), ja), (slice(di, nx), jb)
-
-
-def arc_points(pose: Pose2, body: TricycleParams, lookahead: float) -> tuple[FloatArray, FloatArray]:
-    """Footprint centre and front-edge centre (7, n, 2) [m] along each steering
-    angle's arc, sampled every control step out to `lookahead`."""
-    step = TRICYCLE_SPEED * CONTROL_DT
-    d = np.arange(1, max(1, round(lookahead / step)) + 1) * step  # (n,)
-    k = np.tan(STEER_ANGLES)[:, None] / body.wheelbase  # (7, 1)
-    th = pose.theta + k * d
-    straight = np.abs(k) < 1e-9
-    ks = np.where(straight, 1.0, k)
-    x = pose.x + np.where(straight, d * math.cos(pose.theta), (np.sin(th) - math.sin(pose.theta)) / ks)
-    y = pose.y + np.where(straight, d * math.sin(pose.theta), (math.cos(pose.theta) - np.cos(th)) / ks)
-    heading = np.stack([np.cos(th), np.sin(th)], axis=-1)
-    axle = np.stack([x, y], axis=-1)
-    centre = axle + body.footprint_offset * heading
-    return centre, centre + body.length / 2 * heading
 
 
 def oracle_targets(field: CostToGo, true_poses: list[Pose2]) -> FloatArray:

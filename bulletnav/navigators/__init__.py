@@ -4,6 +4,6 @@ Importing the package imports every navigator module, so each registers itself
 (registry.py) before anyone reads the registry; the import order below is the
 registration order, and so the order of the --navigator choices.
 """
-from bulletnav.navigators import neural, teacher, classical, vfh, occupancy, oracle  # noqa: I001 (order: see above)
+from bulletnav.navigators import neural, teacher, classical, vfh, occupancy, oracle, shielded  # noqa: I001 (order: see above)
 
-__all__ = ["neural", "teacher", "classical", "vfh", "occupancy", "oracle"]
+__all__ = ["neural", "teacher", "classical", "vfh", "occupancy", "oracle", "shielded"]

@@ -148,6 +148,12 @@ def loads_weights(name: str, robot: str) -> bool:
     return "model" in registration(name, robot).takes
 
 
+def default_variant(name: str, robot: str) -> str:
+    """The shipped net variant navigator `name` runs on this robot kind when no --variant is
+    given: its class's `default_variant` ("" = the robot kind's default net)."""
+    return str(getattr(registration(name, robot).cls, "default_variant", ""))
+
+
 def build_navigator(choice: NavigatorChoice) -> Navigator:
     """The navigator `choice` asks for (name, robot kind, step or speed, weights);
     a bad weights file raises UserError, an unknown (name, robot) ValueError."""

@@ -39,7 +39,7 @@ from bulletnav.core.sonar.model import SonarScan
 from bulletnav.core.world.model import Task, World
 from bulletnav.fileio import read_input_bytes
 from bulletnav.navigators.base import Navigator, Privilege, is_privileged
-from bulletnav.navigators.registry import build_navigator, loads_weights
+from bulletnav.navigators.registry import build_navigator, default_variant, loads_weights
 from bulletnav.nets.weights import shipped_path
 from bulletnav.runner.options import EpisodeOptions
 from bulletnav.runner.rig import Rig, episode_rig
@@ -69,7 +69,7 @@ def model_file(opts: EpisodeOptions):
     if opts.model:
         return opts.model
     kind = "tricycle" if opts.robot == "tricycle" else opts.navigator
-    return shipped_path(opts.variant or kind)
+    return shipped_path(opts.variant or default_variant(opts.navigator, opts.robot) or kind)
 
 
 def model_digest(opts: EpisodeOptions) -> str:

@@ -59,15 +59,17 @@ def _navigator_choices(argv):
 
 
 def test_every_registered_name_is_a_cli_choice_in_the_old_order():
-    assert navigator_names() == ("reactive", "context", "teacher", "goal", "potential", "vfh", "grid", "oracle")
+    assert navigator_names() == ("reactive", "context", "teacher", "goal", "potential", "vfh", "grid", "oracle",
+                                 "shielded")
     for command in ("run", "eval"):
         assert _navigator_choices([command]) == ("context", "reactive", "teacher", "goal", "potential", "vfh",
-                                                 "grid", "oracle")
+                                                 "grid", "oracle", "shielded")
     # the flow has no episode to grant the privileged oracle its map
     assert _navigator_choices(["flow"]) == ("reactive", "context", "teacher", "goal", "potential", "vfh", "grid")
     assert _navigator_choices(["study", "surfaces"]) == ("context", "teacher", "goal", "potential", "vfh", "grid",
-                                                         "oracle")
-    assert _navigator_choices(["lab"]) == ("context", "teacher", "goal", "potential", "vfh", "grid", "oracle")
+                                                         "oracle", "shielded")
+    assert _navigator_choices(["lab"]) == ("context", "teacher", "goal", "potential", "vfh", "grid", "oracle",
+                                           "shielded")
     assert set(_navigator_choices(["run"])) == set(navigator_names()) == set(options.NAVIGATORS)
     assert set(_navigator_choices(["flow"])) == set(navigator_names("point", privileged=False))
     assert set(_navigator_choices(["study", "surfaces"])) == set(navigator_names("tricycle"))
@@ -88,7 +90,7 @@ def test_every_registration_builds_from_episode_options(entry):
         assert nav.step == entry.point_step
     elif hasattr(nav, "speed"):
         assert nav.speed == 0.25
-    assert loads_weights(entry.name, entry.robot) == (entry.name in ("reactive", "context"))
+    assert loads_weights(entry.name, entry.robot) == (entry.name in ("reactive", "context", "shielded"))
 
 
 def test_unknown_combinations_are_value_errors():

@@ -14,16 +14,19 @@ import pytest
 from reliability_helpers import BULLETNAV, cli
 
 from bulletnav.cli.episodes import NAV_CHOICES
+from bulletnav.navigators.registry import navigator_names
 
 STEPS = ["--max-steps", "20", "--seed", "4", "--task", "1"]
 
 
 def _configs() -> list[tuple[str, str, str]]:
-    """(navigator, robot, dynamics): a point robot is always kinematic; reactive is point-only."""
+    """(navigator, robot, dynamics): a point robot is always kinematic; reactive is point-only,
+    shielded tricycle-only."""
     out = []
     for nav in NAV_CHOICES["navigator"]:
-        out.append((nav, "point", "kinematic"))
-        if nav != "reactive":
+        if nav in navigator_names("point"):
+            out.append((nav, "point", "kinematic"))
+        if nav in navigator_names("tricycle"):
             out += [(nav, "tricycle", dyn) for dyn in NAV_CHOICES["dynamics"]]
     return out
 
