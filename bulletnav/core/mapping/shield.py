@@ -40,7 +40,9 @@ class ShieldConfig:
     margin: float = 0.05  # [m] obstacle points must stay this far outside the footprint
     stop_length: float = TRICYCLE_SPEED * CONTROL_DT  # [m] best arc free for less: stop
     commit: float = 0.18  # [m] the escape is checked from this far along each arc (3 steps)
-    escape: float = 1.26  # [m] ... a full-lock arc this long must stay free (pi x 0.4 m: a U-turn); 0 = off
+    # [m] ... a full-lock arc this long must stay free (pi x 0.4 m = 1.26 m: a U-turn); 0 = off,
+    # the default: on, corridors narrower than a U-turn were never entered (docs/decisions.md)
+    escape: float = 0.0
 
     def __post_init__(self) -> None:
         if not (math.isfinite(self.horizon) and self.horizon > 0):

@@ -21,6 +21,7 @@ from bulletnav.core.robot.kinematics import TricycleParams
 
 BODY = TricycleParams()
 CFG = ShieldConfig()
+ROOMY = ShieldConfig(escape=1.26)  # with the U-turn check
 HERE = Pose2(0.0, 0.0, 0.0)  # rear axle at the origin, heading +x: footprint centre at x = 0.2
 STRAIGHT = int(np.argmin(np.abs(STEER_ANGLES)))
 BY_STRAIGHTNESS = np.argsort(np.abs(STEER_ANGLES), kind="stable")  # straight first, then 15, 30, 45 deg
@@ -34,8 +35,8 @@ def wall(x: float, half: float = 0.3) -> np.ndarray:
 
 def test_an_empty_map_never_vetoes():
     free = free_lengths(HERE, BODY, np.zeros((0, 2)), CFG)
-    room = turning_room(HERE, BODY, np.zeros((0, 2)), CFG)
-    assert np.allclose(free, CFG.horizon) and np.allclose(room, CFG.escape)
+    room = turning_room(HERE, BODY, np.zeros((0, 2)), ROOMY)
+    assert np.allclose(free, CFG.horizon) and np.allclose(room, ROOMY.escape)
     for first in range(len(STEER_ANGLES)):
         order = np.roll(np.arange(len(STEER_ANGLES)), -first)
         assert choose(order, free, room, CFG.horizon, CFG) == first
@@ -89,10 +90,10 @@ def test_no_room_to_turn_back_still_keeps_an_arc_clear_for_the_horizon():
     x = np.arange(-0.5, 2.5, 0.02)
     points = nearby(np.concatenate([np.stack([x, np.full_like(x, 0.6)], -1),
                                     np.stack([x, np.full_like(x, -0.6)], -1), wall(2.0, 0.6)]), HERE, BODY)
-    free, room = free_lengths(HERE, BODY, points, CFG), turning_room(HERE, BODY, points, CFG)
-    assert np.all(room < CFG.escape) and free[STRAIGHT] == pytest.approx(CFG.horizon)
-    chosen = choose(np.arange(7), free, room, CFG.horizon, CFG)
-    assert chosen is not None and free[chosen] == pytest.approx(CFG.horizon) and abs(chosen - STRAIGHT) <= 1
+    free, room = free_lengths(HERE, BODY, points, ROOMY), turning_room(HERE, BODY, points, ROOMY)
+    assert np.all(room < ROOMY.escape) and free[STRAIGHT] == pytest.approx(ROOMY.horizon)
+    chosen = choose(np.arange(7), free, room, ROOMY.horizon, ROOMY)
+    assert chosen is not None and free[chosen] == pytest.approx(ROOMY.horizon) and abs(chosen - STRAIGHT) <= 1
 
 
 def test_echo_points_lie_on_the_sector_arc():
