@@ -49,6 +49,7 @@ def load_suite(args) -> tuple[list[SuiteTask], list]:
 
 def suite_document(doc: dict, tasks: list[SuiteTask], opts) -> str:
     """Add the suite's keys to eval's JSON document; the human text."""
-    doc["label"] = f"{opts.navigator} / {opts.robot} ({opts.dynamics}, {opts.sonar} sonar, {opts.pose} pose)"
+    net = f" {opts.variant}" if opts.variant else f" {Path(opts.model).name}" if opts.model else ""
+    doc["label"] = f"{opts.navigator}{net} / {opts.robot} ({opts.dynamics}, {opts.sonar} sonar, {opts.pose} pose)"
     doc.update(suite_report(doc["episodes"], tasks))
     return markdown_rows([doc]) + "\n\n" + suite_markdown(doc)

@@ -5,7 +5,7 @@ import json
 import pytest
 
 from bulletnav.cli.eval_suite import suite_folder
-from bulletnav.resources import worlds_dir
+from bulletnav.resources import models_dir, worlds_dir
 from exit_code import cli as _run
 
 NAV = ["--navigator", "teacher", "--robot", "point", "--sonar", "ideal", "--workers", "1", "--no-progress"]
@@ -79,3 +79,13 @@ def test_bad_suite_input_is_one_line_exit_2(argv, tiny, capfd, tmp_path):
 def test_suite_names_the_shipped_folder(tmp_path):
     assert suite_folder("suite") == worlds_dir() / "suite" and (suite_folder("suite") / "suite.csv").is_file()
     assert suite_folder(str(tmp_path)) == tmp_path  # a folder is taken as it is
+
+
+@pytest.mark.parametrize("net, named", [(["--variant", "oracle-taught"], "context oracle-taught"),
+                                        (["--model", "MODEL"], "context tricycle-36-18-7-rprop.safetensors")])
+def test_label_names_the_net_so_curves_of_two_nets_differ(tiny, capfd, net, named):
+    model = str(models_dir() / "tricycle-36-18-7-rprop.safetensors")
+    argv = ["--navigator", "context", "--dynamics", "kinematic", "--sonar", "ideal", "--pose", "truth",
+            "--workers", "1", "--no-progress", "--max-steps", "5", *[model if a == "MODEL" else a for a in net]]
+    assert _run(["eval", "--suite", tiny[0], *argv, "--json"]) == 0
+    assert json.loads(capfd.readouterr().out)["label"] == f"{named} / tricycle (kinematic, ideal sonar, truth pose)"
