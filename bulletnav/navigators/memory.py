@@ -9,14 +9,12 @@ R_x = MEMORY_RANGE. The net sees only what its own sonar told it.
 """
 from __future__ import annotations
 
-import numpy as np
-
 from bulletnav.core import representation as rep
 from bulletnav.core.arrays import FloatArray
 from bulletnav.core.geometry import wrap_angle
 from bulletnav.core.interfaces import Observation
 from bulletnav.core.mapping.grid import GridConfig, OccupancyGrid
-from bulletnav.core.mapping.inverse import SectorModel, update_scan
+from bulletnav.core.mapping.inverse import SectorModel, map_scan
 from bulletnav.core.mapping.memory import MEMORY_RANGE, memory_ranges
 from bulletnav.core.robot.kinematics import TricycleParams, sonar_xy
 
@@ -36,9 +34,7 @@ class SonarMemory:
     def inputs(self, obs: Observation) -> FloatArray:
         """Map this scan, then the 24 coded memory ranges (R_x = MEMORY_RANGE)."""
         sensor = sonar_xy(obs.pose, self.params)
-        if self.grid is None:
-            self.grid = OccupancyGrid.covering(self.grid_config, sensor, obs.goal)
-        gamma = float(wrap_angle(obs.pose.theta + obs.goal_bearing))  # as navigators/classical.py
-        update_scan(self.grid, sensor, gamma, np.asarray(obs.ranges, float), self.sensor)
+        gamma = float(wrap_angle(obs.pose.theta + obs.goal_bearing))  # as classical.world_goal_bearing
+        self.grid = map_scan(self.grid, self.grid_config, sensor, obs.goal, sensor, gamma, obs.ranges, self.sensor)
         self.last_ranges = memory_ranges(self.grid, sensor, gamma)
         return rep.transform_ranges(self.last_ranges, obs.goal_distance, MEMORY_RANGE)

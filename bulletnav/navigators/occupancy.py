@@ -35,10 +35,10 @@ import numpy as np
 from bulletnav.core.geometry import Pose2, wrap_angle
 from bulletnav.core.interfaces import Observation, PointCommand, TricycleCommand
 from bulletnav.core.mapping.grid import GridConfig, OccupancyGrid
-from bulletnav.core.mapping.inverse import SectorModel, update_scan
+from bulletnav.core.mapping.inverse import SectorModel, map_scan
 from bulletnav.core.mapping.plan import CostConfig, GridPath, astar, cost_grid, open_disc, path_cost, shortcut
 from bulletnav.core.params import CONTEXT_STEP, GOAL_TOLERANCE, ROBOT_KINDS, TRICYCLE_SPEED
-from bulletnav.core.robot.kinematics import TricycleParams, pursuit_steer
+from bulletnav.core.robot.kinematics import TricycleParams, ahead_xy, pursuit_steer
 from bulletnav.core.world.model import Task
 from bulletnav.navigators.classical import ClassicalNavigator, world_goal_bearing
 from bulletnav.navigators.registry import register_navigator
@@ -89,16 +89,11 @@ class OccupancyGridNavigator(ClassicalNavigator):
         self._path_cost = math.inf  # [m x cost] of the current path
         self._lock = np.zeros((0, 0), bool)  # cells blocked by the heading (this step's _behind_lock)
 
-    def _offset_point(self, obs: Observation, offset: float) -> tuple[float, float]:
-        p = obs.pose
-        return (p.x + offset * math.cos(p.theta), p.y + offset * math.sin(p.theta))
-
     def decide(self, obs: Observation) -> PointCommand | TricycleCommand:
-        sensor = self._offset_point(obs, self.params.sonar_offset if self.params else 0.0)
-        here = self._offset_point(obs, self.params.footprint_offset if self.params else 0.0)
-        if self.grid is None:
-            self.grid = OccupancyGrid.covering(self.grid_config, here, obs.goal)
-        update_scan(self.grid, sensor, world_goal_bearing(obs), np.asarray(obs.ranges, float), self.sensor)
+        sensor = ahead_xy(obs.pose, self.params.sonar_offset if self.params else 0.0)
+        here = ahead_xy(obs.pose, self.params.footprint_offset if self.params else 0.0)
+        self.grid = map_scan(self.grid, self.grid_config, here, obs.goal, sensor, world_goal_bearing(obs),
+                             obs.ranges, self.sensor)
         replanned = self._maybe_replan(obs.pose, here, obs.goal)
         self.last_inputs = np.asarray(obs.ranges, float)
         n = 0 if self.path is None else len(self.path)

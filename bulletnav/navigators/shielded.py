@@ -25,7 +25,7 @@ import numpy.typing as npt
 
 from bulletnav.core.interfaces import STEER_ANGLES, Observation, TricycleCommand
 from bulletnav.core.mapping.grid import GridConfig, OccupancyGrid
-from bulletnav.core.mapping.inverse import SectorModel, update_scan
+from bulletnav.core.mapping.inverse import SectorModel, map_scan
 from bulletnav.core.mapping.shield import (
     ShieldConfig,
     choose,
@@ -36,7 +36,7 @@ from bulletnav.core.mapping.shield import (
     turning_room,
 )
 from bulletnav.core.params import TRICYCLE_SPEED
-from bulletnav.core.robot.kinematics import TricycleParams
+from bulletnav.core.robot.kinematics import TricycleParams, ahead_xy
 from bulletnav.core.world.model import Task
 from bulletnav.navigators.classical import world_goal_bearing
 from bulletnav.navigators.neural import TricycleNetNavigator
@@ -75,19 +75,12 @@ class ShieldedNavigator:
         self.last_shield = (0, 0, 0)
         self.vetoes = self.stops = 0  # this episode's decisions the shield changed, and its stops
 
-    def _offset_point(self, obs: Observation, offset: float) -> tuple[float, float]:
-        p = obs.pose
-        return (p.x + offset * float(np.cos(p.theta)), p.y + offset * float(np.sin(p.theta)))
-
     def _obstacles(self, obs: Observation) -> np.ndarray:
         """(K, 2) [m] what the robot believes is solid near it: occupied cells and current echoes."""
-        sensor = self._offset_point(obs, self.params.sonar_offset)
-        here = self._offset_point(obs, self.params.footprint_offset)
-        if self.grid is None:
-            self.grid = OccupancyGrid.covering(self.grid_config, here, obs.goal)
+        sensor, here = ahead_xy(obs.pose, self.params.sonar_offset), ahead_xy(obs.pose, self.params.footprint_offset)
         gamma = world_goal_bearing(obs)
         ranges = np.asarray(obs.ranges, float)
-        update_scan(self.grid, sensor, gamma, ranges, self.sensor)
+        self.grid = map_scan(self.grid, self.grid_config, here, obs.goal, sensor, gamma, ranges, self.sensor)
         cells = map_points(self.grid, here, self.shield.reach(self.params))
         return np.concatenate([cells, echo_points(sensor, gamma, ranges, self.sensor)])
 

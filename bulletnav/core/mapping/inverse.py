@@ -48,7 +48,7 @@ import numpy as np
 
 from bulletnav.core.arrays import BoolArray, FloatArray
 from bulletnav.core.interfaces import N_SECTORS, SECTOR_WIDTH
-from bulletnav.core.mapping.grid import OccupancyGrid
+from bulletnav.core.mapping.grid import GridConfig, OccupancyGrid
 from bulletnav.core.params import MAX_RANGE
 
 # [sectors] trimmed at each end of a run of equal ranges, per sonar mode: the acoustic beam
@@ -133,6 +133,17 @@ def sector_evidence(grid: OccupancyGrid, d: FloatArray, r: FloatArray, model: Se
     out[arc] = cfg.l_occupied * np.minimum(1.0, model.full_arc / (r[arc] * SECTOR_WIDTH))
     out[silent & (d <= model.no_echo_range)] = cfg.l_no_echo
     return out
+
+
+def map_scan(grid: OccupancyGrid | None, config: GridConfig, centre: tuple[float, float],
+             goal: tuple[float, float], sensor: tuple[float, float], gamma: float,
+             ranges: FloatArray, model: SectorModel) -> OccupancyGrid:
+    """The episode's grid with one more scan in it (update_scan); made on the first scan,
+    covering `centre` and the goal [m]."""
+    if grid is None:
+        grid = OccupancyGrid.covering(config, centre, goal)
+    update_scan(grid, sensor, gamma, np.asarray(ranges, float), model)
+    return grid
 
 
 def update_scan(grid: OccupancyGrid, sensor: tuple[float, float], gamma: float,

@@ -28,7 +28,7 @@ from bulletnav.core.mapping.grid import OccupancyGrid
 from bulletnav.core.mapping.inverse import SectorModel, arc_sectors
 from bulletnav.core.params import CONTROL_DT, TRICYCLE_SPEED
 from bulletnav.core.robot.arcs import arc_frames
-from bulletnav.core.robot.kinematics import TricycleParams
+from bulletnav.core.robot.kinematics import TricycleParams, ahead_xy
 
 ECHO_SAMPLES = 5  # points per sector across its 15 deg arc (3.75 deg apart: 0.1 m at 1.5 m)
 
@@ -94,7 +94,7 @@ def _inside(points: FloatArray, centre: FloatArray, heading: FloatArray, half: t
 def nearby(points: FloatArray, pose: Pose2, body: TricycleParams) -> FloatArray:
     """(K, 2) the points outside the footprint at `pose` (inside it: phantoms, module docstring)."""
     pts = np.asarray(points, float).reshape(-1, 2)
-    here = np.array([pose.x, pose.y]) + body.footprint_offset * np.array([math.cos(pose.theta), math.sin(pose.theta)])
+    here = np.array(ahead_xy(pose, body.footprint_offset))
     out: FloatArray = pts[~_inside(pts, here, np.array(pose.theta), (body.length / 2, body.width / 2))]
     return out
 

@@ -172,10 +172,15 @@ def point_step(xy: tuple[float, float], direction: float, step: float) -> tuple[
     return (xy[0] + step * math.cos(direction), xy[1] + step * math.sin(direction))
 
 
+def ahead_xy(pose: Pose2, offset: float) -> tuple[float, float]:
+    """World position [m] of the point `offset` [m] ahead of a pose along its heading
+    (the sonar head, the footprint centre)."""
+    return (pose.x + offset * math.cos(pose.theta), pose.y + offset * math.sin(pose.theta))
+
+
 def sonar_xy(pose: Pose2, params: TricycleParams) -> tuple[float, float]:
     """World position [m] of the sonar head for a tricycle pose."""
-    return (pose.x + params.sonar_offset * math.cos(pose.theta),
-            pose.y + params.sonar_offset * math.sin(pose.theta))
+    return ahead_xy(pose, params.sonar_offset)
 
 
 def fit_circle(points: npt.ArrayLike) -> tuple[tuple[float, float], float]:
