@@ -246,6 +246,6 @@ def load_navigator_weights(kind: str, path: str | Path | None = None,
         return load_weights(shipped_path(kind), net_kind, option="shipped model")
     if also:
         net = load_weights(path)
-        if net.spec.kind in also:
+        if net.spec.kind in (net_kind, *also):
             return net
-    return load_weights(path, net_kind)
+    return load_weights(path, net_kind)  # the wrong kind: refused with load_weights' own message

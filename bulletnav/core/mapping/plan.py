@@ -56,7 +56,7 @@ def astar(cost: FloatArray, start: tuple[int, int], goal: tuple[int, int], cell:
     parent = _search(flat, w, s, g, cell, float(c[finite].min()), cut_corners)
     if parent is None:
         return None
-    return _unwind(parent, flat, w, s, g, cell)
+    return _unwind(parent, c, w, s, g, cell)
 
 
 def _search(flat: list[float], w: int, s: int, g: int, cell: float, cmin: float,
@@ -91,15 +91,15 @@ def _search(flat: list[float], w: int, s: int, g: int, cell: float, cmin: float,
     return None
 
 
-def _unwind(parent: list[int], flat: list[float], w: int, s: int, g: int, cell: float) -> GridPath:
-    """The path from s to g through the parents, with its cost."""
+def _unwind(parent: list[int], cost: FloatArray, w: int, s: int, g: int, cell: float) -> GridPath:
+    """The path from s to g (padded flat indices, row width w) through the parents, with
+    its cost on the unpadded grid."""
     chain = [g]
     while chain[-1] != s:
         chain.append(parent[chain[-1]])
     chain.reverse()
     ij = np.array([divmod(k, w) for k in chain], int) - 1
-    padded = np.asarray(flat).reshape(-1, w)
-    return GridPath(ij, path_cost(padded[1:-1, 1:-1], ij, cell))
+    return GridPath(ij, path_cost(cost, ij, cell))
 
 
 def path_cost(cost: FloatArray, cells: np.ndarray, cell: float) -> float:

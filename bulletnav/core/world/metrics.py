@@ -73,11 +73,12 @@ def task_metrics(space: CSpace, task: Task) -> TaskMetrics | None:
     poly = np.concatenate([start[None], space.centres(path.corners)[1:-1], goal[None]])
     length = float(np.linalg.norm(np.diff(poly, axis=0), axis=1).sum())
     cells = np.array([space.cell_of(p) for p in _sample(poly, space.cell)], np.intp)
+    runs = _runs(space.free, cells, _directions(8))[0]  # (N, 8) [cells] free run each way
     values = dict(
         closest=float(np.maximum(space.clearance[cells[:, 0], cells[:, 1]] - space.radius, 0.0).mean()),
-        visibility=float(_runs(space.free, cells, _directions(8))[0].mean()) * space.cell,
+        visibility=float(runs.mean()) * space.cell,
         dispersion=float(_dispersion(space, cells).mean()),
-        characteristic=float(_spans(space.free, cells).mean()) * space.cell,
+        characteristic=float(_spans(runs).mean()) * space.cell,
         tortuosity=length / max(float(np.linalg.norm(goal - start)), 1e-9))
     return TaskMetrics(**values, shortest_path_m=length, difficulty=difficulty_score(**values))
 
@@ -124,9 +125,9 @@ def _runs(free: BoolArray, cells: IntArray, dirs: FloatArray, reach: int | None 
     return runs, hit
 
 
-def _spans(free: BoolArray, cells: IntArray) -> FloatArray:
-    """(N,) least free span over the 4 axes [cells], the cell itself included."""
-    runs = _runs(free, cells, _directions(8))[0]  # opposite directions are d and d + 4
+def _spans(runs: FloatArray) -> FloatArray:
+    """(N,) least free span over the 4 axes [cells], the cell itself included, from the
+    (N, 8) free runs of _directions(8) (opposite directions are d and d + 4)."""
     spans: FloatArray = (runs[:, :4] + runs[:, 4:]).min(axis=1)
     return spans
 

@@ -2,6 +2,6 @@
 
 plan.py is the only importer of OMPL; validity.py and follow.py are pure numpy.
 """
-from bulletnav.navigators.oracle.navigator import LABEL, OracleNavigator, oracle_feasible, oracle_plan
+from bulletnav.navigators.oracle.navigator import OracleNavigator, oracle_feasible, oracle_plan
 
-__all__ = ["LABEL", "OracleNavigator", "oracle_feasible", "oracle_plan"]
+__all__ = ["OracleNavigator", "oracle_feasible", "oracle_plan"]

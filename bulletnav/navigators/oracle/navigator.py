@@ -4,7 +4,7 @@ It is PRIVILEGED: unlike every other navigator it never uses its sonar. The
 episode grants it (navigators/base.Privilege) the world's true shapes and the
 robot's TRUE pose, also in the lab setting where the others navigate by
 odometry, so its figures bound what a sonar-only navigator can reach; tables
-label it "oracle (privileged: true map)" (LABEL).
+label it "oracle (privileged: true map)" (registry.label).
 
 At its first decision it plans (plan.py, OMPL) from the true pose to the goal
 with the body grown by SAFETY_MARGIN (validity.py), then follows the plan
@@ -38,9 +38,8 @@ from bulletnav.navigators.oracle.plan import (
     plan_path,
 )
 from bulletnav.navigators.oracle.validity import SAFETY_MARGIN, Body, Validity
-from bulletnav.navigators.registry import PRIVILEGED_NOTE, register_navigator
+from bulletnav.navigators.registry import register_navigator
 
-LABEL = f"oracle ({PRIVILEGED_NOTE})"  # how tables name it (registry.label)
 REPLAN_DISTANCE = 0.1  # [m] off the path beyond this: plan again from the true pose
 END_DISTANCE = 0.05  # [m] path left when the follower counts it as driven to its end
 MAX_REPLANS = 10  # per episode

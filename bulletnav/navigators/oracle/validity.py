@@ -37,10 +37,6 @@ class Body:
         if not (math.isfinite(self.point_radius) and self.point_radius >= 0):
             raise ValueError(f"Body.point_radius must be finite and >= 0, got {self.point_radius}")
 
-    @property
-    def kind(self) -> str:
-        return "point" if self.params is None else "tricycle"
-
 
 class Validity:
     """valid(x, y, theta): is the body, grown by `margin` [m], clear of every shape?
