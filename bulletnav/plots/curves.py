@@ -1,21 +1,14 @@
 """The learning-curve figure of `bulletnav paper --curves DIR` (studies/curves.py): PNG bytes."""
 from __future__ import annotations
 
-import io
-
 import matplotlib.pyplot as plt
+
+from bulletnav.plots.save import figure_bytes
 
 STYLE = {"paper": ("tab:grey", "o", "paper recipe (plain demonstrations)"),
          "designed": ("tab:blue", "s", "designed demonstrations"),
          "aggregated": ("tab:red", "^", "dataset aggregation rounds")}
 TITLES = {"context": "point robot, context net 36-18-12", "tricycle": "tricycle net 36-18-7"}
-
-
-def _png(fig) -> bytes:
-    buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=100, metadata={"Software": None})
-    plt.close(fig)
-    return buf.getvalue()
 
 
 def _panel(ax, rows: list[dict], net: str, paper_success: float, setting: str) -> None:
@@ -44,4 +37,4 @@ def curves_plot(rows: list[dict], paper_success: dict, settings: dict) -> bytes:
         _panel(ax, rows, net, paper_success[net], settings[net])
     axes[0][0].legend(loc="lower right", fontsize=8)
     fig.tight_layout()
-    return _png(fig)
+    return figure_bytes(fig, "png", dpi=100)
