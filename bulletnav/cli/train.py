@@ -1,4 +1,4 @@
-"""`bulletnav train --net reactive|context|tricycle|tricycle-map --algo rprop|bpepoch|bpstoch
+"""`bulletnav train --net reactive|context|tricycle --algo rprop|bpepoch|bpstoch
 [--hidden H] --epochs N --seed S [--data FILE.npz | --size N] [--design NAME]
 [--aggregate K [--expert rules|oracle]] --out FILE [--json]`.
 
@@ -20,15 +20,14 @@ from bulletnav.learning.designs import DESIGNS
 from bulletnav.learning.training import EXPERTS, MAX_EPOCHS, MAX_ROUNDS, TrainRequest, train_request
 from bulletnav.nets.weights import save_weights
 
-NETS = ("reactive", "context", "tricycle", "tricycle-map")
+NETS = ("reactive", "context", "tricycle")
 ALGOS = ("rprop", "bpepoch", "bpstoch")
 
 
 def register(sub) -> None:
     p = sub.add_parser("train", help="train a navigator net (BPEPOCH, BPSTOCH, RPROP)")
     p.add_argument("--net", required=True, choices=NETS, help="reactive 24-H-12, context 36-18-12, "
-                   "tricycle 36-18-7, tricycle-map 60-18-7 (sonar + memory ranges of its own "
-                   "sonar map + context; needs --aggregate K --expert oracle)")
+                   "tricycle 36-18-7")
     p.add_argument("--algo", required=True, choices=ALGOS, help="training algorithm")
     p.add_argument("--hidden", type=positive_int, default=None, metavar="H",
                    help="hidden units (default 6 reactive, 18 context and tricycle)")

@@ -46,7 +46,7 @@ from bulletnav.learning.expert import cost_to_go, oracle_targets
 from bulletnav.navigators.rules.point import ReactiveTeacher, side_of
 from bulletnav.navigators.teacher import PointTeacherNavigator, TricycleTeacherNavigator
 from bulletnav.nets.dataset import TrainingSet, arrays_hash
-from bulletnav.nets.weights import KIND_SHAPES, N_CONTEXT, save_weights
+from bulletnav.nets.weights import KIND_SHAPES, save_weights
 from bulletnav.runner.episode import run_episode
 from bulletnav.runner.options import EpisodeOptions
 from bulletnav.runner.rig import goal_direction, observation
@@ -183,11 +183,9 @@ def kept_steps(n: int, last: int = KEEP_LAST, spread: int = KEEP_SPREAD) -> np.n
 
 def mirrored(kind: str, x: np.ndarray, t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Rows followed by their mirror images (as the generator does). The inputs are
-    blocks of 24 sector ranges (the sonar's; the map net's memory ranges after them)
-    and, but for the reactive net, the 12 context units last."""
-    n_ranges = KIND_SHAPES[kind][0] - (0 if kind == "reactive" else N_CONTEXT)
-    parts = [rep.mirror_inputs(x[:, k:k + N_SECTORS]) for k in range(0, n_ranges, N_SECTORS)]
-    parts += [rep.mirror_context(x[:, n_ranges:])] if kind != "reactive" else []
+    the 24 sector ranges and, but for the reactive net, the 12 context units after them."""
+    parts = [rep.mirror_inputs(x[:, :N_SECTORS])]
+    parts += [rep.mirror_context(x[:, N_SECTORS:])] if kind != "reactive" else []
     mt = rep.mirror_steer(t) if KIND_SHAPES[kind][1] == len(STEER_ANGLES) else rep.mirror_directions(t)
     return np.vstack([x, np.hstack(parts)]), np.vstack([t, mt])
 

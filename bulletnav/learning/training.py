@@ -18,7 +18,6 @@ import bulletnav
 from bulletnav.learning.dagger import aggregate_train
 from bulletnav.learning.data import MAX_SIZE, PAPER_SIZE, DataConfig, generate
 from bulletnav.learning.designs import design_for
-from bulletnav.learning.mapnet import BASE_NET, MAP_NET, widen
 from bulletnav.nets.dataset import TrainingSet, from_arrays, load_npz
 from bulletnav.nets.weights import DEFAULT_HIDDEN, NetSpec, NetWeights
 
@@ -34,7 +33,7 @@ EXPERTS = ("rules", "oracle")  # --expert: the rule teacher, or learning/expert.
 
 @dataclass(frozen=True)
 class TrainRequest:
-    net: str  # "reactive" | "context" | "tricycle" | "tricycle-map" (learning/mapnet.py)
+    net: str  # "reactive" | "context" | "tricycle"
     algo: str  # "rprop" | "bpepoch" | "bpstoch"
     epochs: int
     seed: int = 0
@@ -49,18 +48,15 @@ class TrainRequest:
     def __post_init__(self) -> None:
         if self.expert not in EXPERTS:
             raise ValueError(f"--expert must be one of {', '.join(EXPERTS)}: {self.expert!r}")
-        if self.expert == "oracle" and (self.net not in ("tricycle", MAP_NET) or not self.aggregate):
+        if self.expert == "oracle" and (self.net != "tricycle" or not self.aggregate):
             raise ValueError("--expert oracle: labels aggregation rounds of a tricycle net "
                              "(use --net tricycle --aggregate K)")
-        if self.net == MAP_NET and self.expert != "oracle":
-            raise ValueError(f"--net {MAP_NET}: its rows come from aggregation rounds labelled by "
-                             "the privileged expert (use --aggregate K --expert oracle)")
         NetSpec(self.net, self.hidden or DEFAULT_HIDDEN.get(self.net, 1))  # checks the kind
         if min(self.seed, self.epochs, self.hidden, self.aggregate, self.size) < 0:
             raise ValueError("seed, epochs, hidden, aggregate and size must be >= 0")
         for option, value, high in (("--epochs", self.epochs, MAX_EPOCHS),
                                     ("--aggregate", self.aggregate, MAX_ROUNDS),
-                                    ("--size", self.size, MAX_SIZE[BASE_NET.get(self.net, self.net)])):
+                                    ("--size", self.size, MAX_SIZE[self.net])):
             if value > high:
                 raise ValueError(f"{option} {value}: at most {high}"
                                  + (f" for a {self.net} dataset" if option == "--size" else ""))
@@ -109,10 +105,9 @@ def default_training_set(kind: str, seed: int, size: int = 0, design: str = "pap
 
 
 def training_set(req: TrainRequest) -> TrainingSet:
-    """The base rows: --data's, else the generator's; a map net's widened (learning/mapnet.py)."""
-    base = BASE_NET.get(req.net, req.net)
-    ts = load_npz(req.data, base) if req.data else default_training_set(base, req.seed, req.size, req.design)
-    return widen(ts, req.net) if base != req.net else ts
+    """The base rows: --data's, else the generator's."""
+    return (load_npz(req.data, req.net) if req.data
+            else default_training_set(req.net, req.seed, req.size, req.design))
 
 
 def train_request(req: TrainRequest, out: str, progress=None, worlds=None,
@@ -155,8 +150,7 @@ def _context_source(req: TrainRequest) -> str:
     if req.net == "reactive":
         return ""
     if req.expert == "oracle":
-        memory = "; memory ranges from its own sonar map" if req.net == MAP_NET else ""
-        return "teacher + the net's own (aggregated rows, labelled by the privileged expert)" + memory
+        return "teacher + the net's own (aggregated rows, labelled by the privileged expert)"
     return "teacher" + (" + the net's own (aggregated rows)" if req.aggregate else "")
 
 

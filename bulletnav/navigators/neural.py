@@ -29,9 +29,7 @@ from bulletnav.core import representation as rep
 from bulletnav.core.geometry import wrap_angle
 from bulletnav.core.interfaces import Observation, PointCommand, TricycleCommand
 from bulletnav.core.params import CONTEXT_STEP, MAX_RANGE, REACTIVE_STEP, TRICYCLE_SPEED
-from bulletnav.core.robot.kinematics import TricycleParams
 from bulletnav.core.world.model import Task
-from bulletnav.navigators.memory import SonarMemory
 from bulletnav.navigators.registry import register_navigator
 from bulletnav.nets.weights import NetWeights, load_navigator_weights
 
@@ -39,7 +37,6 @@ from bulletnav.nets.weights import NetWeights, load_navigator_weights
 class _NetNavigator:
     robot_kind = "point"
     net_kind = "reactive"
-    also_kinds: tuple[str, ...] = ()  # other net kinds this navigator drives
     last_inputs: npt.NDArray[np.float64] | None
     last_context: npt.NDArray[np.float64] | None
     last_outputs: npt.NDArray[np.float64] | None
@@ -47,8 +44,8 @@ class _NetNavigator:
     def __init__(self, net: NetWeights | None = None, model: str | Path | None = None,
                  variant: str | None = None, max_range: float | None = None) -> None:
         if net is None:
-            net = load_navigator_weights(variant or self.net_kind, model, self.also_kinds)
-        if net.spec.kind not in (self.net_kind, *self.also_kinds):
+            net = load_navigator_weights(variant or self.net_kind, model)
+        if net.spec.kind != self.net_kind:
             raise ValueError(f"{type(self).__name__} needs a {self.net_kind} net, got {net.spec.kind}")
         self.net = net
         self.max_range = float(max_range or net.meta.get("max_range") or MAX_RANGE[self.robot_kind])
@@ -114,13 +111,9 @@ class ContextNetNavigator(_NetNavigator):
         super().reset(task)
         self.tracker.reset()
 
-    def _sensed(self, obs: Observation) -> np.ndarray:
-        """The inputs before the context units: the 24 coded sector ranges."""
-        return self._ranges(obs)
-
     def _context_step(self, obs: Observation) -> np.ndarray:
         self.last_context = self.tracker.update(self._goal_bearing_world(obs), obs.pose.theta)
-        return self._forward(np.concatenate([self._sensed(obs), self.last_context]))
+        return self._forward(np.concatenate([self._ranges(obs), self.last_context]))
 
     def decide(self, obs: Observation) -> PointCommand | TricycleCommand:  # the tricycle subclass steers
         out = self._context_step(obs)
@@ -128,36 +121,21 @@ class ContextNetNavigator(_NetNavigator):
         return _point_command(obs, self._goal_bearing_world(obs), out, self.step)
 
 
-@register_navigator("context", robots=("tricycle",), takes=("model", "variant", "speed", "urdf", "sonar"))
+@register_navigator("context", robots=("tricycle",), takes=("model", "variant", "speed"))
 class TricycleNetNavigator(ContextNetNavigator):
     """36-18-7 tricycle net: steering angle out, heading context in (section 6).
 
-    speed 0.3 m/s so that a 0.2 s control step is the paper's 0.06 m. A
-    "tricycle-map" net (60-H-7) also gets 24 memory ranges read from the sonar
-    map it builds (navigators/memory.py; sonar = the inverse model's sonar mode)."""
+    speed 0.3 m/s so that a 0.2 s control step is the paper's 0.06 m."""
     robot_kind = "tricycle"
     net_kind = "tricycle"
-    also_kinds = ("tricycle-map",)
 
     def __init__(self, net: NetWeights | None = None, model: str | Path | None = None,
                  variant: str | None = None, max_range: float | None = None, speed: float = TRICYCLE_SPEED,
-                 alpha: float = rep.ALPHA, urdf: str | None = None, sonar: str = "realistic") -> None:
+                 alpha: float = rep.ALPHA) -> None:
         super().__init__(net, model, variant, max_range, step=1.0, alpha=alpha)
         if not (math.isfinite(speed) and speed > 0):
             raise ValueError(f"speed must be finite and > 0: {speed}")
         self.speed = speed
-        self.memory = (SonarMemory(TricycleParams.from_urdf(urdf), sonar)
-                       if self.net.spec.kind == "tricycle-map" else None)
-
-    def reset(self, task: Task) -> None:
-        super().reset(task)
-        if self.memory is not None:
-            self.memory.reset()
-
-    def _sensed(self, obs: Observation) -> np.ndarray:
-        if self.memory is None:
-            return self._ranges(obs)
-        return np.concatenate([self._ranges(obs), self.memory.inputs(obs)])
 
     def decide(self, obs: Observation) -> TricycleCommand:
         return TricycleCommand(rep.decode_steer(self._context_step(obs)), self.speed)

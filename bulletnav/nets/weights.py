@@ -35,14 +35,11 @@ TENSORS = ("w1", "b1", "w2", "b2")
 
 # Net kind -> (inputs, outputs); the hidden layer is free (paper: 2, 6, 12, 18). Inputs are
 # the 24 sector ranges, plus 12 context units (one per direction, equation 4) for context
-# nets; outputs are the 12 directions or the 7 steering angles. The map net ("tricycle-map",
-# issue 17) also sees 24 memory ranges read from its own sonar map (navigators/memory.py),
-# between the sonar ranges and the context units.
+# nets; outputs are the 12 directions or the 7 steering angles.
 N_CONTEXT = N_DIRECTIONS
 KIND_SHAPES = {"reactive": (N_SECTORS, N_DIRECTIONS), "context": (N_SECTORS + N_CONTEXT, N_DIRECTIONS),
-               "tricycle": (N_SECTORS + N_CONTEXT, len(STEER_ANGLES)),
-               "tricycle-map": (2 * N_SECTORS + N_CONTEXT, len(STEER_ANGLES))}
-DEFAULT_HIDDEN = {"reactive": 6, "context": 18, "tricycle": 18, "tricycle-map": 18}
+               "tricycle": (N_SECTORS + N_CONTEXT, len(STEER_ANGLES))}
+DEFAULT_HIDDEN = {"reactive": 6, "context": 18, "tricycle": 18}
 FloatArray = npt.NDArray[np.float64]  # weights, inputs and activations: float64 throughout
 
 # Shipped files: name -> (file in bulletnav/models/, net kind).
@@ -233,19 +230,13 @@ def shipped_path(name: str) -> Path:
     return models_dir() / SHIPPED[name][0]
 
 
-def load_navigator_weights(kind: str, path: str | Path | None = None,
-                           also: tuple[str, ...] = ()) -> NetWeights:
+def load_navigator_weights(kind: str, path: str | Path | None = None) -> NetWeights:
     """The net for navigator `kind` ("reactive", "context", "tricycle" or a
     shipped variant such as "reactive-bpepoch"): the file at `path`, else the
-    shipped one. The net's kind must fit (a variant's base kind, or for a file
-    one of the kinds `also` names: the tricycle navigator drives the map net too)."""
+    shipped one. The net's kind must fit (a variant's base kind)."""
     if kind not in SHIPPED:
         raise UserError(f"no navigator net kind {kind!r}; known: {', '.join(sorted(SHIPPED))}")
     net_kind = SHIPPED[kind][1]
     if path is None:
         return load_weights(shipped_path(kind), net_kind, option="shipped model")
-    if also:
-        net = load_weights(path)
-        if net.spec.kind in (net_kind, *also):
-            return net
     return load_weights(path, net_kind)  # the wrong kind: refused with load_weights' own message

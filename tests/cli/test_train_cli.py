@@ -67,7 +67,8 @@ def test_timings_only_when_asked(tmp_path, capfd):
     (["--net", "reactive", "--algo", "rprop", "--epochs", "3", "--hidden", "0"], "--hidden"),
     (["--net", "reactive", "--algo", "rprop", "--epochs", "3", "--hidden", "5000"], "--hidden"),
     (["--net", "reactive", "--algo", "rprop"], "--epochs"),
-    (["--net", "tricycle-map", "--algo", "rprop", "--epochs", "3", "--aggregate", "1"], "--expert oracle"),
+    (["--net", "context", "--algo", "rprop", "--epochs", "3", "--aggregate", "1", "--expert", "oracle"],
+     "--expert oracle"),
 ])
 def test_bad_options_exit_2_with_one_line(tmp_path, capfd, argv, message):
     with pytest.raises(SystemExit) as info:

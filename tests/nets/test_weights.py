@@ -99,8 +99,6 @@ def test_numpy_forward_matches_torch_module():
 
 def test_net_sizes_are_the_papers():
     """24-H-12 reactive, 36-H-12 context, 36-H-7 tricycle: derived from the sector conventions,
-    and the dataset's context width (nets/dataset.py) is the same 12. Beside them the map net
-    of issue 17: 24 sonar + 24 memory ranges + 12 context units, 60-H-7."""
-    assert W.KIND_SHAPES == {"reactive": (24, 12), "context": (36, 12), "tricycle": (36, 7),
-                             "tricycle-map": (60, 7)}
+    and the dataset's context width (nets/dataset.py) is the same 12."""
+    assert W.KIND_SHAPES == {"reactive": (24, 12), "context": (36, 12), "tricycle": (36, 7)}
     assert W.N_CONTEXT == 12 and W.NetSpec("tricycle", 18).label() == "36-18-7"
