@@ -1,11 +1,19 @@
-"""studies/lab_routes.py: the same-route test (sides of every object) and the Hausdorff distance."""
+"""tools/lab_routes.py: the same-route test (sides of every object) and the Hausdorff distance."""
+import importlib.util
+from pathlib import Path
+
 import numpy as np
 import pytest
 
 from bulletnav.core.world.model import Box, Cylinder, Task, World
 from bulletnav.runner.jobs import Job
 from bulletnav.runner.options import EpisodeOptions
-from bulletnav.studies.lab_routes import hausdorff, route_job, same_route
+
+TOOL = Path(__file__).resolve().parents[2] / "tools" / "lab_routes.py"
+_SPEC = importlib.util.spec_from_file_location("lab_routes", TOOL)
+lab_routes = importlib.util.module_from_spec(_SPEC)
+_SPEC.loader.exec_module(lab_routes)
+hausdorff, route_job, same_route = lab_routes.hausdorff, lab_routes.route_job, lab_routes.same_route
 
 WORLD = World("r", (8.0, 6.0), (Box((4.0, 3.0), (1.0, 1.0, 0.6)),), (Cylinder((6.0, 1.5), 0.2, 0.6),),
               (Task((1.0, 3.0, 0.0), (7.0, 3.0)),))
