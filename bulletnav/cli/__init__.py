@@ -44,13 +44,7 @@ def build_parser() -> ArgParser:
                                 title="commands", help="what to do (each has its own --help)")
     sub.required = True
     for name in SUBCOMMAND_MODULES:
-        try:
-            module = importlib.import_module(f"bulletnav.cli.{name}")
-        except ModuleNotFoundError as err:  # a subcommand not built yet
-            if err.name != f"bulletnav.cli.{name}":
-                raise
-            continue
-        module.register(sub)
+        importlib.import_module(f"bulletnav.cli.{name}").register(sub)
     return parser
 
 

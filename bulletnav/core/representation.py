@@ -135,10 +135,6 @@ def tricycle_context_angle(heading: float, goal_bearing_world: float) -> float:
     return float(wrap_angle(float(heading) - float(goal_bearing_world)))
 
 
-def zero_context() -> FloatArray:
-    return np.zeros(N_DIRECTIONS)
-
-
 @dataclass(frozen=True)
 class ContextConfig:
     """How a trajectory keeps its context units (equation 4)."""

@@ -18,7 +18,6 @@ import numpy as np
 import numpy.typing as npt
 import rerun as rr
 
-from bulletnav.core.interfaces import StepRecord
 from bulletnav.core.metrics import OUTCOMES
 from bulletnav.core.world.model import World
 from bulletnav.record.blueprint import campaign_blueprint
@@ -43,11 +42,6 @@ class CampaignEpisode:
         if not np.isfinite(path).all():
             raise ValueError(f"task {self.task}: path has non-finite positions")
         object.__setattr__(self, "path", path)
-
-    @staticmethod
-    def from_steps(task: int, outcome: str, steps: Sequence[StepRecord]) -> CampaignEpisode:
-        return CampaignEpisode(task, outcome, np.array([(s.true_pose.x, s.true_pose.y) for s in steps],
-                                                       float).reshape(-1, 2))
 
 
 def _log_runs(rec: rr.RecordingStream, prefix: str, world: World,

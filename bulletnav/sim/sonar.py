@@ -79,8 +79,9 @@ class BulletSonar:
 
     scan(position_xyz, ref_angle) -> SonarScan: position (3,) [m] of the
     transducer (or (24, 3), one per sector, for a scan read one ping at a time
-    while the robot moves, see SonarConfig.sector_times), ref_angle [rad] the
-    world direction of the goal; ranges (24,) [m], inf = no echo.
+    while the robot moves: sector k pings k * pings_per_sector * ping_period
+    after sector 0), ref_angle [rad] the world direction of the goal; ranges
+    (24,) [m], inf = no echo.
     """
 
     def __init__(self, client: BulletClient, scene: Scene, config: SonarConfig, rng: np.random.Generator,

@@ -124,7 +124,7 @@ def test_next_context_equation_4():
     delta = math.radians(30)
     psi = rep.point_context_angle(o, delta)
     assert math.isclose(psi, math.radians(60))
-    c1 = rep.next_context(rep.zero_context(), delta, psi)
+    c1 = rep.next_context(np.zeros(12), delta, psi)
     assert np.allclose(c1, rep.encode_direction(math.radians(60)))
     c2 = rep.next_context(c1, 0.0, 0.0)
     assert np.allclose(c2, 0.3 * c1 + rep.encode_direction(0.0))
@@ -133,7 +133,7 @@ def test_next_context_equation_4():
 
 def _old_chain(gammas, fs, robot, alpha):
     """Equation 4 written out as the navigators wrote it before ContextTracker."""
-    context, out = rep.zero_context(), []
+    context, out = np.zeros(12), []
     for i, gamma in enumerate(gammas):
         if i:
             delta = float(wrap_angle(gamma - gammas[i - 1]))
@@ -160,7 +160,7 @@ def test_context_tracker_equals_the_next_context_chain(robot, alpha):
 
 def test_context_tracker_first_step_and_config():
     tracker = rep.ContextTracker()
-    assert np.array_equal(tracker.update(1.0), rep.zero_context())
+    assert np.array_equal(tracker.update(1.0), np.zeros(12))
     assert tracker.delta == 0.0 and math.isnan(tracker.psi) and tracker.gamma == 1.0
     tracker.decided(math.radians(90))
     c1 = tracker.update(1.0 + math.radians(30))

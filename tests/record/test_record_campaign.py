@@ -35,8 +35,8 @@ def campaign(tmp_path_factory):
     lab = lab_world()
     other = World(name="rec-empty", arena=(4.0, 3.0), tasks=(Task((0.5, 0.5, 0.0), (3.5, 2.5)),))
     runs = [drive(lab, 0, 30), drive(lab, 1, 20)]
-    eps = [CampaignEpisode.from_steps(0, "collision", runs[0]),
-           CampaignEpisode.from_steps(1, "success", runs[1])]
+    eps = [CampaignEpisode(k, outcome, [(s.true_pose.x, s.true_pose.y) for s in runs[k]])
+           for k, outcome in enumerate(("collision", "success"))]
     straight = CampaignEpisode(0, "failure", np.linspace((0.5, 0.5), (2.0, 1.5), 10))
     path = record_campaign(tmp_path_factory.mktemp("camp") / "campaign.rrd",
                            [(lab, eps), (other, [straight])])

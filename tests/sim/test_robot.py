@@ -69,7 +69,8 @@ def test_urdf_numbers_match_the_params():
     assert np.allclose(deck.geometry.box.size[:2], (P.length, P.width))
     assert deck.origin[0, 3] == pytest.approx(P.footprint_offset)
     assert links["rear_left_wheel"].collisions[0].geometry.cylinder.radius == pytest.approx(P.wheel_radius)
-    assert sum(link.inertial.mass for link in model.robot.links) == pytest.approx(P.total_mass)
+    total = P.mass_chassis + 2 * P.mass_rear_wheel + P.mass_front_wheel + P.mass_fork + P.mass_sonar
+    assert sum(link.inertial.mass for link in model.robot.links) == pytest.approx(total)
     assert joints["rear_left_wheel_joint"].limit.effort == pytest.approx(P.wheel_torque)
     assert joints["steering_joint"].limit.effort == pytest.approx(P.steer_torque)
 

@@ -249,7 +249,7 @@ def test_one_ping_at_a_time_while_moving(client):
     sonar, _ = _bullet(client, world, ONE_RAY)
     cfg = ONE_RAY
     speed = 0.3  # [m/s] towards the wall
-    t = cfg.sector_times()
+    t = np.arange(24) * cfg.pings_per_sector * cfg.ping_period  # [s] each sector's ping, one at a time
     pos = np.column_stack([study.SONAR_XY[0] + speed * t, np.full(24, 3.0), np.full(24, 0.4)])
     ref = -math.radians(7.5)
     r = sonar.scan(pos, ref).ranges

@@ -93,11 +93,6 @@ class TricycleParams:
         return cls(**{**tricycle_values(path), **overrides})
 
     @property
-    def total_mass(self) -> float:  # [kg]
-        return (self.mass_chassis + 2 * self.mass_rear_wheel + self.mass_front_wheel
-                + self.mass_fork + self.mass_sonar)
-
-    @property
     def min_turn_radius(self) -> float:  # [m] of the rear axle midpoint at max_steer
         return self.wheelbase / math.tan(self.max_steer)
 

@@ -104,14 +104,6 @@ class SonarConfig:
         """[s] one ping listens for the round trip to max_range (3 m: 17.5 ms)."""
         return 2.0 * self.max_range / self.speed_of_sound
 
-    def sector_times(self) -> np.ndarray:
-        """(24,) [s] when each sector's first ping fires, one ping at a time from sector 0.
-
-        For a scan read while the robot moves: pass the sonar position at these
-        times as a (24, 3) array to layout_rays / scan().
-        """
-        return np.arange(N_SECTORS) * self.pings_per_sector * self.ping_period
-
 
 class RayHits(NamedTuple):
     """What the simulator adapter hands the model: each ray's first hit."""

@@ -23,7 +23,7 @@ P = TricycleParams()
 def test_params_are_the_papers_robot():
     assert (P.length, P.width) == (0.53, 0.46)
     assert P.max_steer == pytest.approx(math.radians(45))
-    assert 10.0 <= P.total_mass <= 20.0
+    assert 10.0 <= P.mass_chassis + 2 * P.mass_rear_wheel + P.mass_front_wheel + P.mass_fork + P.mass_sonar <= 20.0
     assert P.min_turn_radius == pytest.approx(P.wheelbase)  # tan 45 = 1
     # the footprint covers the rear axle and the front wheel
     assert P.footprint_offset - P.length / 2 < -P.wheel_radius + 1e-9

@@ -10,10 +10,8 @@ from bulletnav.core.sonar.model import RayHits, SonarConfig, layout_rays
 QUIET = dict(noise_rel=0.0, noise_abs=0.0, dropout=0.0, min_range=0.0)
 
 
-def test_a_3m_ping_takes_17_5_ms_and_sector_times():
-    cfg = SonarConfig()
-    assert cfg.ping_period == pytest.approx(0.0175, abs=1e-4)
-    assert cfg.sector_times()[1] == pytest.approx(cfg.ping_period)
+def test_a_3m_ping_takes_17_5_ms():
+    assert SonarConfig().ping_period == pytest.approx(0.0175, abs=1e-4)
 
 
 @pytest.mark.parametrize("bad", [dict(half_angle=-0.1), dict(rays_h=0), dict(min_range=4.0),
