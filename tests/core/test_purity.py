@@ -1,13 +1,17 @@
-"""bulletnav.core is the pure layer: numpy and stdlib only.
+"""bulletnav.core is the pure layer: numpy, the standard library, and the three
+libraries named in CORE_MAY_IMPORT, each for one reason.
 
-Every module under bulletnav.core imports in a fresh interpreter where
+Two checks. Every import statement in a core file (lazy ones inside functions
+too) names the standard library, bulletnav or a key of CORE_MAY_IMPORT, and
+every key is still used (a stale allowance fails as a stray import does).
+And every module under bulletnav.core imports in a fresh interpreter where
 pybullet, torch, rerun and matplotlib cannot be imported at all (new core
-modules are picked up automatically). That no core file even names them in
-an import statement is checked with the other layer rules in
-tests/test_architecture.py.
+modules are picked up automatically); tests/test_architecture.py checks the
+other layer rules.
 """
 from __future__ import annotations
 
+import ast
 import json
 import subprocess
 import sys
@@ -15,8 +19,47 @@ from pathlib import Path
 
 import bulletnav.core
 
+# What core may import beyond the standard library, and why. None of them brings a
+# simulator, a GPU framework, a viewer or a plotting backend; the last three are
+# imported inside the one function that needs them, so a command that does not
+# need them does not pay their import time.
+CORE_MAY_IMPORT = {
+    "numpy": "the arrays every core module computes with",
+    "scipy": "special functions of the acoustic sonar (the piston beam's Bessel J1 and Y1, "
+             "sonar/acoustic.py; erf of the specular lobes, sonar/returns.py) and the exact "
+             "Euclidean distance transform that inflates obstacles for A* (mapping/plan.py); "
+             "the shipped lab and paper results are computed with these numerics",
+    "trimesh": "reads and checks the mesh files a world may name (OBJ/STL/PLY/OFF, "
+               "world/meshes.py)",
+    "yourdfpy": "parses the URDF, the one source of the tricycle's dimensions "
+                "(robot/urdf_model.py)",
+}
 FORBIDDEN = ("pybullet", "pybullet_utils", "pybullet_data", "torch", "rerun", "matplotlib")
 CORE_DIR = Path(bulletnav.core.__file__).resolve().parent
+
+
+def _outside_imports() -> dict[str, set[str]]:
+    """Top-level names core files import that are neither stdlib nor bulletnav -> the files."""
+    found: dict[str, set[str]] = {}
+    for path in sorted(CORE_DIR.rglob("*.py")):
+        for node in ast.walk(ast.parse(path.read_text(), str(path))):
+            if isinstance(node, ast.Import):
+                names = [alias.name for alias in node.names]
+            elif isinstance(node, ast.ImportFrom) and node.module and node.level == 0:
+                names = [node.module]
+            else:
+                continue
+            for top in {name.partition(".")[0] for name in names}:
+                if top not in sys.stdlib_module_names and top not in ("bulletnav", "__future__"):
+                    found.setdefault(top, set()).add(path.relative_to(CORE_DIR).as_posix())
+    return found
+
+
+def test_core_imports_exactly_numpy_stdlib_and_the_named_libraries():
+    found = _outside_imports()
+    assert set(found) == set(CORE_MAY_IMPORT), found
+    assert found["trimesh"] == {"world/meshes.py"} and found["yourdfpy"] == {"robot/urdf_model.py"}
+
 
 _SCRIPT = """
 import importlib, json, pkgutil, sys
