@@ -173,6 +173,16 @@ def add_point_radius(parser: argparse.ArgumentParser) -> None:
                              "(default 0: a point, each step a swept segment)")
 
 
+def add_actions(sub: Any, name: str, help: str, actions: str, metavar: str = "ACTION") -> Any:
+    """Command `name` whose ACTION is required (`bulletnav world check`): its sub-parsers,
+    the chosen action in args.<name>_command; `actions` is the ACTION line of --help."""
+    command = sub.add_parser(name, help=help)
+    out = command.add_subparsers(dest=f"{name}_command", metavar=metavar, parser_class=type(command),
+                                 help=actions)
+    out.required = True
+    return out
+
+
 def add_json(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--json", action="store_true", help="one JSON document on stdout")
 

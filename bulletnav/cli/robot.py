@@ -11,7 +11,7 @@ import argparse
 import math
 import sys
 
-from bulletnav.cli.common import add_json, emit_json, finite_float, positive_float
+from bulletnav.cli.common import add_actions, add_json, emit_json, finite_float, positive_float
 from bulletnav.core.robot.kinematics import TricycleParams
 from bulletnav.errors import UserError
 from bulletnav.sim.robot_diag import circle_drive, straight_drive
@@ -50,10 +50,8 @@ def _common(parser) -> None:
 
 
 def register(sub) -> None:
-    robot = sub.add_parser("robot", help="the tricycle in PyBullet: circle and straight calibration drives")
-    rsub = robot.add_subparsers(dest="robot_command", metavar="ACTION", parser_class=type(robot),
-                                help="circle or straight")
-    rsub.required = True
+    rsub = add_actions(sub, "robot", "the tricycle in PyBullet: circle and straight calibration drives",
+                       "circle or straight")
     circle = rsub.add_parser("circle", help="drive a circle on an empty floor and measure it")
     circle.add_argument("--steer", type=steer_deg, required=True, metavar="DEG",
                         help="steering angle [deg], + = left, within +-45")

@@ -6,6 +6,7 @@ import sys
 from pathlib import Path
 
 from bulletnav.cli.common import (
+    add_actions,
     add_json,
     add_plot_format,
     add_seed,
@@ -26,10 +27,7 @@ MIN_GAP_STEP = 0.001  # [m] --gap-step: 1,500 gaps from 0.10 to 1.60 m
 
 
 def register(sub) -> None:
-    sonar = sub.add_parser("sonar", help="the sonar model: study")
-    ssub = sonar.add_subparsers(dest="sonar_command", metavar="ACTION", parser_class=type(sonar),
-                                help="study")
-    ssub.required = True
+    ssub = add_actions(sub, "sonar", "the sonar model: study", "study")
     study = ssub.add_parser("study", help="apparent widths, echo loss and amplitude against incidence, "
                                           "narrowest free gap, ghost share, the models side by side")
     add_seed(study)

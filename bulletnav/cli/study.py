@@ -16,6 +16,7 @@ from dataclasses import replace
 from bulletnav.cli.common import (
     EXIT_FAILURE,
     EXIT_OK,
+    add_actions,
     add_json,
     add_plot_format,
     add_scheduler,
@@ -36,10 +37,8 @@ STUDY_NAVIGATORS = navigator_names("tricycle", first="context")  # the study dri
 
 
 def register(sub) -> None:
-    study = sub.add_parser("study", help="studies: surfaces (corrugated vs smooth sonar effects)")
-    ssub = study.add_subparsers(dest="study_command", metavar="STUDY", parser_class=type(study),
-                                help="surfaces")
-    ssub.required = True
+    ssub = add_actions(sub, "study", "studies: surfaces (corrugated vs smooth sonar effects)", "surfaces",
+                       metavar="STUDY")
     p = ssub.add_parser("surfaces", help="lab worlds with corrugated, smooth and mixed surfaces, "
                         "critical angle and beam half-angle swept")
     p.add_argument("--out", metavar="DIR", default="out/surfaces", help="output folder (default out/surfaces)")

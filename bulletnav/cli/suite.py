@@ -17,6 +17,7 @@ import sys
 from pathlib import Path
 
 from bulletnav.cli.common import (
+    add_actions,
     add_json,
     add_seed,
     atomic_write_bytes,
@@ -33,10 +34,7 @@ from bulletnav.errors import UserError
 
 
 def register(sub) -> None:
-    suite = sub.add_parser("suite", help="the graded benchmark: make, show, plot, prune")
-    ssub = suite.add_subparsers(dest="suite_command", metavar="ACTION", parser_class=type(suite),
-                                help="make, show, plot or prune")
-    ssub.required = True
+    ssub = add_actions(sub, "suite", "the graded benchmark: make, show, plot, prune", "make, show, plot or prune")
     make = ssub.add_parser("make", help="write the graded suite: 9 families x 3 tiers of worlds")
     add_seed(make)
     make.add_argument("--out", required=True, metavar="DIR", help="folder to write the worlds and suite.csv into")

@@ -1,17 +1,14 @@
 """`bulletnav world check|random|show|metrics`."""
 from __future__ import annotations
 
-from bulletnav.cli.common import add_json, add_seed, positive_int
+from bulletnav.cli.common import add_actions, add_json, add_seed, positive_int
 from bulletnav.cli.world_check import check_command
 from bulletnav.cli.world_make import random_command, show_command
 from bulletnav.cli.world_metrics import metrics_command
 
 
 def register(sub) -> None:
-    world = sub.add_parser("world", help="world files: check, random, show, metrics")
-    wsub = world.add_subparsers(dest="world_command", metavar="ACTION", parser_class=type(world),
-                                help="check, random, show or metrics")
-    wsub.required = True
+    wsub = add_actions(sub, "world", "world files: check, random, show, metrics", "check, random, show or metrics")
 
     check = wsub.add_parser("check", help="validate world files")
     check.add_argument("files", nargs="+", metavar="FILE", help="world files (.toml) to validate")
