@@ -1,4 +1,5 @@
-"""`bulletnav paper [--table N] [--quick] [--json] [--workers N] [--results FILE] [--plots DIR] [--curves DIR]`.
+"""`bulletnav paper [--table N] [--quick] [--json] [--workers N] [--results FILE] [--plots DIR] [--curves DIR]
+[--markdown FILE]`.
 
 Tables 1-5 of the paper regenerated, each beside the paper's figures, as
 markdown (stdout; stderr under --json) and as {"tables": {"1": ..., ...}}.
@@ -7,6 +8,7 @@ Tables 2-5 as bars with Wilson intervals beside the paper's values, Table 1
 as training curves (plots/paper.py).
 --curves DIR writes the learning curves instead (studies/curves.py; with
 --table, the tables too), and the JSON gains "curves".
+--markdown FILE splices the tables into a markdown document (studies/results_doc.py).
 Exit 0 when every run ran, 1 when some run raised or lost its worker.
 """
 from __future__ import annotations
@@ -27,11 +29,14 @@ from bulletnav.cli.common import (
     results_path,
     scheduler_from,
     worker_count,
+    writable_path,
 )
 from bulletnav.cli.episodes import output_dir, planned_dir
-from bulletnav.fileio import atomic_write_bytes
+from bulletnav.errors import UserError
+from bulletnav.fileio import atomic_write_bytes, atomic_write_text, read_input_bytes
 from bulletnav.studies.curves import markdown as curve_markdown
 from bulletnav.studies.paper import markdown_table, run_tables
+from bulletnav.studies.results_doc import splice
 
 TABLES = ("1", "2", "3", "4", "5")
 
@@ -57,6 +62,10 @@ def register(sub) -> None:
     paper.add_argument("--curves", metavar="DIR", default=None,
                        help="write the learning curves (success against training patterns, three "
                             "designs; PNG, CSV, JSON) into DIR, resumably (tens of minutes on 2 cores)")
+    paper.add_argument("--markdown", metavar="FILE", default=None,
+                       help="also put each table into the markdown document FILE between its markers "
+                            "(<!-- bulletnav paper --table N: begin/end -->), keeping the rest of FILE; "
+                            "docs/results.md is made so")
     add_scheduler(paper)
     add_batch(paper)
     add_seed(paper)
@@ -72,6 +81,7 @@ def _paper(args) -> int:
         check_journal(curves_dir / "runs.jsonl", "--curves")
     if args.plots:
         planned_dir(args.plots, "--plots")
+    document = _document(args.markdown) if args.markdown else None
     tables = {}
     with scheduler_from(args) as scheduler:  # connected before anything runs
         if "1" in wanted:
@@ -91,10 +101,30 @@ def _paper(args) -> int:
               file=out, flush=True)
     if args.plots:
         _draw(tables, output_dir(args.plots, "--plots"), args.plot_format)
+    if document is not None:
+        _write_markdown(args.markdown, document, {n: markdown_table(n, tables[n]) for n in wanted})
     if args.json:
         emit_json({"tables": tables, **({"curves": curves} if curves is not None else {})})
     rows = [r for t in tables.values() for r in t.get("rows", [])] + (curves or {}).get("rows", [])
     return EXIT_FAILURE if sum(r.get("errors", 0) for r in rows) else EXIT_OK
+
+
+def _document(path: str) -> str:
+    """The markdown document to splice the tables into ("" for a new file); checked before
+    anything runs, so a bad --markdown costs no work."""
+    target = writable_path(path, "--markdown")
+    if not (target.exists() or target.is_symlink()):
+        return ""
+    try:
+        return read_input_bytes(target).decode("utf-8")
+    except (OSError, UnicodeDecodeError) as err:
+        reason = err.strerror if isinstance(err, OSError) else "not UTF-8 text"
+        raise UserError(f"--markdown {path}: cannot read the document ({reason})") from None
+
+
+def _write_markdown(path: str, document: str, tables: dict[str, str]) -> None:
+    atomic_write_text(path, splice(document, tables, where=f"--markdown {path}"))
+    print(f"markdown: {path} (tables {', '.join(tables)})", file=sys.stderr)
 
 
 def _curves(args, where) -> dict:
