@@ -21,9 +21,10 @@ from collections.abc import Iterator
 from pathlib import Path
 from typing import Any, TextIO
 
-from bulletnav.core.params import POINT_RADIUS
+from bulletnav.core.params import MAX_SEED, POINT_RADIUS
 from bulletnav.errors import Terminated, UserError
 from bulletnav.fileio import PLOT_FORMATS, atomic_write_bytes, atomic_write_text, dumps_json, plot_format  # noqa: F401 (re-exported)
+from bulletnav.runner import journal_lock
 from bulletnav.runner.dask_backend import check_address, connect
 from bulletnav.runner.journal import read_journal
 from bulletnav.runner.options import BOUNDS
@@ -86,6 +87,8 @@ def run_handler(args: argparse.Namespace) -> int:
     except KeyboardInterrupt:
         sys.stderr.write("bulletnav: interrupted\n")
         return EXIT_INTERRUPTED
+    finally:
+        journal_lock.release_all()  # the results journals check_journal locked
 
 
 @contextlib.contextmanager
@@ -227,7 +230,8 @@ def scheduler_from(args: argparse.Namespace) -> Iterator[Any]:
 
 
 def add_seed(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--seed", type=nonneg_int, default=0, help="random seed (default 0)")
+    parser.add_argument("--seed", type=int_in(0, MAX_SEED), default=0,
+                        help=f"random seed, 0 to {MAX_SEED} (default 0)")
 
 
 def writable_path(path: str | Path, option: str) -> Path:
@@ -269,11 +273,14 @@ def results_path(path: str | Path, option: str) -> Path:
 
 
 def check_journal(path: Path, option: str) -> None:
-    """An existing file that is not a results journal, or a damaged one, is refused now,
-    before anything runs or is written (runner/journal.py)."""
-    if not (path.exists() or path.is_symlink()):
-        return
+    """Lock the results journal for the rest of the command, so that a second process on it
+    is refused now (runner/journal_lock.py); and an existing file that is not a results
+    journal, or a damaged one, is refused now too, before anything runs or is written
+    (runner/journal.py). A journal in a folder still to be made is locked by its campaign."""
     try:
-        read_journal(path)
+        if path.parent.is_dir():
+            journal_lock.claim(path)
+        if path.exists() or path.is_symlink():
+            read_journal(path)
     except UserError as err:
         raise UserError(f"{option} {err}") from None

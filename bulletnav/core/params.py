@@ -20,3 +20,5 @@ TRICYCLE_SPEED = 0.3  # [m/s] the tricycle's forward speed: one control period i
 
 MAX_RANGE = {"point": 1.0, "tricycle": 1.5}  # [m] R_x, the nets' maximum reactive range (sections 4, 6)
 GOAL_TOLERANCE = {"point": 0.15, "tricycle": 0.3}  # [m] the goal counts as reached within this (docs/spec.md §3.3)
+
+MAX_SEED = 2 ** 64 - 1  # the largest --seed of any command: an unsigned 64-bit integer (torch takes no more)

@@ -11,7 +11,13 @@
 * A results file (JSON lines, one row per finished job, keyed by world, task
   and options) is appended as jobs finish; a later campaign with the same
   file skips the jobs already done there (errors are retried) and at the end
-  the file is rewritten atomically, in job order.
+  the file is rewritten atomically: the rows of other jobs (another world,
+  other options) kept first, as they were, then this campaign's in job order.
+  One process at a time holds the file (journal_lock.py); a second is refused.
+* A job that records (--record-dir) takes its row from the file only when the
+  row has its path and its recording is there; otherwise it runs again, which
+  gives the same row (same seed, same bytes) and makes the recording. A job
+  that does not record never shows a path taken from the file.
 
 The pieces live by domain: jobs.py (Job, jobs_for, run_job), pool.py (the local
 process pool), journal.py (the results file); dask_backend.py is the other pool.
@@ -26,10 +32,10 @@ from pathlib import Path
 
 from bulletnav.core import metrics
 from bulletnav.core.world.model import World
-from bulletnav.runner import pool
+from bulletnav.runner import journal_lock, pool
 from bulletnav.runner.batch_jobs import batched
 from bulletnav.runner.jobs import Job, run_job
-from bulletnav.runner.journal import Journal, load_results, rewrite
+from bulletnav.runner.journal import Journal, load_rows, rewrite
 
 
 def _progress(total: int, done: int, enabled: bool, desc: str):
@@ -55,29 +61,43 @@ def run_campaign(jobs: Sequence[Job], workers: int | None = None,
     keys = [job.key for job in jobs]
     if len(set(keys)) != len(keys):
         raise ValueError("campaign jobs must be distinct (same world, task and options twice)")
-    done = load_results(results, fields)
-    rows = {k: done[k] for k in keys if k in done}
-    todo = [job for job in jobs if job.key not in rows]
-    if rows and on_resume is not None:
-        on_resume(len(rows), len(jobs))
-    execute = _executor(scheduler)
-    if batch and fn is run_job and scheduler is None:
-        execute = batched(execute)
-    bar = _progress(len(jobs), len(rows), progress, desc)
-    with contextlib.closing(execute) if hasattr(execute, "close") else contextlib.nullcontext():
-        _fill(rows, execute(todo, max(1, workers or os.cpu_count() or 1), fn), results, bar)
-    ordered = [rows[k] for k in keys]
-    if results:
-        rewrite(results, ordered)
-    return [{k: v for k, v in row.items() if k != "key"} for row in ordered]
+    with journal_lock.locked(results or None):  # from the first read to the final rewrite
+        stored = load_rows(results, fields)
+        rows = {job.key: stored[job.key] for job in jobs if _reusable(stored.get(job.key), job)}
+        todo = [job for job in jobs if job.key not in rows]
+        if rows and on_resume is not None:
+            on_resume(len(rows), len(jobs))
+        execute = _executor(scheduler, batch and fn is run_job)
+        bar = _progress(len(jobs), len(rows), progress, desc)
+        with contextlib.closing(execute) if hasattr(execute, "close") else contextlib.nullcontext():
+            _fill(rows, execute(todo, max(1, workers or os.cpu_count() or 1), fn), results, bar)
+        if results:
+            others = [row for key, row in stored.items() if key not in set(keys)]
+            rewrite(results, others + [rows[k] for k in keys])
+    return [_document_row(rows[job.key], job) for job in jobs]
 
 
-def _executor(scheduler):
-    """The local pool, or the dask cluster (connected before the results file is touched)."""
+def _reusable(row: dict | None, job: Job) -> bool:
+    """A finished row serves its job; a recording job's only with its path and recording."""
+    if row is None or row["outcome"] == "error":
+        return False
+    return not job.record or ("trajectory" in row and Path(job.record).is_file())
+
+
+def _document_row(row: dict, job: Job) -> dict:
+    """The run as the campaign returns it: no key, and a path only when the job records."""
+    return {k: v for k, v in row.items() if k != "key" and (k != "trajectory" or job.record)}
+
+
+def _executor(scheduler, batch: bool):
+    """The local pool (batched where it can be), or the dask cluster (connected before the
+    results file is touched)."""
     if isinstance(scheduler, str):  # "" too: an empty address is an error, not the local pool
         from bulletnav.runner.dask_backend import connect
         return connect(scheduler)
-    return scheduler or pool.execute
+    if scheduler is None:
+        return batched(pool.execute) if batch else pool.execute
+    return scheduler
 
 
 def _fill(rows: dict, stream, results, bar) -> None:

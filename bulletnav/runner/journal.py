@@ -11,23 +11,30 @@ final rewrite; an empty file is taken as an empty journal (nothing in it to
 lose). A damaged row (not UTF-8, not JSON, a field missing or of the wrong
 type) is a UserError naming the file and line; only a last line without its
 newline, cut by a killed campaign, is dropped, and run again.
+
+A journal is read line by line (issue 25): a line over MAX_LINE_BYTES or a file
+over MAX_BYTES is refused before it is read whole, and a damaged line is refused
+as soon as it is read, so a large garbage file costs a line's memory, not the file's.
 """
 from __future__ import annotations
 
+import contextlib
 import json
 import os
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Generator, Mapping
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Literal, TypeGuard, overload
 
 from bulletnav.core import metrics
+from bulletnav.core.params import MAX_SEED
 from bulletnav.errors import UserError
 from bulletnav.fileio import atomic_write_text, dumps_json
 
 HEADER = {"bulletnav": "results journal", "version": 1}
 HEADER_LINE = dumps_json(HEADER, indent=None)
-MAX_BYTES = 1 << 30  # [bytes] a journal is read whole; 1 GiB is a million lab rows
+MAX_BYTES = 256 << 20  # [bytes] a journal's rows are held in memory while a campaign runs
+MAX_LINE_BYTES = 64 << 20  # [bytes] the longest row: a recorded path of MAX_STEPS steps is ~42 MB
 
 
 def _number(v: object) -> TypeGuard[float]:
@@ -36,9 +43,11 @@ def _number(v: object) -> TypeGuard[float]:
 
 # kinds of field (named as the message says them) and their checks
 INT, STR, NUM, NUM_OR_NULL = "an integer >= 0", "a string", "a number >= 0", "a number or null"
+SEED = f"an integer in [0, {MAX_SEED}]"  # as --seed takes (beyond 2**53: Python's json reads it exactly)
 NUMBERS, POINTS, OBJECT = "a list of numbers", "a list of [x, y]", "an object"
 KINDS: Mapping[str, Callable[[object], bool]] = {
     INT: lambda v: isinstance(v, int) and not isinstance(v, bool) and 0 <= v < 2 ** 53,
+    SEED: lambda v: isinstance(v, int) and not isinstance(v, bool) and 0 <= v <= MAX_SEED,
     STR: lambda v: isinstance(v, str),
     NUM: lambda v: _number(v) and v >= 0,
     NUM_OR_NULL: lambda v: v is None or _number(v),
@@ -47,13 +56,13 @@ KINDS: Mapping[str, Callable[[object], bool]] = {
     OBJECT: lambda v: isinstance(v, dict),
 }
 RUN_FIELDS: Mapping[str, str] = {  # what episode.py's run JSON holds
-    "world": STR, "task": INT, "seed": INT, "outcome": STR, "steps": INT,
+    "world": STR, "task": INT, "seed": SEED, "outcome": STR, "steps": INT,
     "path_length": NUM, "path_ratio": NUM_OR_NULL, "undulations": INT,
     "undulations_per_1000": NUM_OR_NULL, "min_clearance": NUM_OR_NULL,
     "final_drift": NUM, "odometry_drift": NUM, "goal_error": NUM,
     "navigator": STR, "robot": STR, "options": OBJECT, "model_digest": STR,
 }
-ERROR_FIELDS: Mapping[str, str] = {"world": STR, "task": INT, "seed": INT, "error": STR}
+ERROR_FIELDS: Mapping[str, str] = {"world": STR, "task": INT, "seed": SEED, "error": STR}
 OPTIONAL_FIELDS: Mapping[str, str] = {"trajectory": POINTS}  # a recorded run's path [m]
 
 
@@ -66,37 +75,50 @@ class Contents:
 def load_results(path: str | Path | None, fields: Mapping[str, str] | None = None) -> dict[str, dict]:
     """Finished rows of an earlier (maybe interrupted) campaign, by key; errors left out.
     `fields`: what a finished row holds beyond RUN_FIELDS (a study's measures)."""
+    return {key: row for key, row in load_rows(path, fields).items() if row["outcome"] != "error"}
+
+
+def load_rows(path: str | Path | None, fields: Mapping[str, str] | None = None) -> dict[str, dict]:
+    """Every row of a journal by key, errors and other campaigns' jobs included, in file
+    order (a key written twice: its last row, at its first place)."""
     if not path or not Path(path).exists():
         return {}
-    rows = read_journal(path, fields).rows
-    return {row["key"]: row for row in rows if row["outcome"] != "error"}
+    return {row["key"]: row for row in read_journal(path, fields).rows}
 
 
 def read_journal(path: str | Path, fields: Mapping[str, str] | None = None) -> Contents:
     """The checked rows of an existing journal; UserError when it is not one or is damaged."""
-    lines = _complete_lines(Path(path))
-    if not lines:
-        return Contents((), legacy=False)
-    legacy = _header_problem(lines[0]) is not None
-    if legacy and _row(lines[0], 1, path, fields, quiet=True) is None:
-        raise UserError(f"{path}: not a bulletnav results journal ({_header_problem(lines[0])}); "
-                        "refusing to overwrite it: give a new file")
-    body = enumerate(lines if legacy else lines[1:], start=1 if legacy else 2)
-    return Contents(tuple(_row(line, n, path, fields) for n, line in body), legacy)
+    with contextlib.closing(_complete_lines(Path(path))) as lines:
+        first = next(lines, None)
+        if first is None:
+            return Contents((), legacy=False)
+        legacy = _header_problem(first) is not None
+        if legacy and _row(first, 1, path, fields, quiet=True) is None:
+            raise UserError(f"{path}: not a bulletnav results journal ({_header_problem(first)}); "
+                            "refusing to overwrite it: give a new file")
+        rows = [_row(first, 1, path, fields)] if legacy else []
+        rows += [_row(line, n, path, fields) for n, line in enumerate(lines, start=2)]
+    return Contents(tuple(rows), legacy)
 
 
-def _complete_lines(path: Path) -> list[bytes]:
-    """The file's lines that end in a newline (a last one without is cut: dropped); a file
-    with no complete line but some bytes is no journal."""
+def _complete_lines(path: Path) -> Generator[bytes, None, None]:
+    """The file's lines that end in a newline, read one at a time (a last one without is cut:
+    dropped); a file with no complete line but some bytes is no journal."""
     if not path.is_file():
         raise UserError(f"{path}: not a regular file")
     if path.stat().st_size > MAX_BYTES:
         raise UserError(f"{path}: larger than {MAX_BYTES >> 20} MiB; not a results journal")
-    data = path.read_bytes()
-    if data and b"\n" not in data:
-        raise UserError(f"{path}: not a bulletnav results journal (no header line); "
-                        "refusing to overwrite it: give a new file")
-    return data.split(b"\n")[:-1]
+    with open(path, "rb") as file:
+        for number, line in enumerate(iter(lambda: file.readline(MAX_LINE_BYTES + 1), b""), start=1):
+            if len(line) > MAX_LINE_BYTES:
+                raise UserError(f"{path}:{number}: a line longer than {MAX_LINE_BYTES >> 20} MiB; "
+                                "not a results journal")
+            if not line.endswith(b"\n"):
+                if number == 1:
+                    raise UserError(f"{path}: not a bulletnav results journal (no header line); "
+                                    "refusing to overwrite it: give a new file")
+                return
+            yield line[:-1]
 
 
 def _header_problem(line: bytes) -> str | None:
@@ -172,15 +194,29 @@ class Journal:
 def _open(path: Path):
     new = not path.exists() or path.stat().st_size == 0
     if not new:
-        data = path.read_bytes()
-        if not data.endswith(b"\n"):
-            os.truncate(path, data.rfind(b"\n") + 1)
+        end = _end_of_last_line(path)
+        if end != path.stat().st_size:
+            os.truncate(path, end)
     # held open while the campaign runs; Journal.close() closes it
     file = open(path, "a", encoding="utf-8")  # noqa: SIM115
     if new:
         file.write(HEADER_LINE + "\n")
         file.flush()
     return file
+
+
+def _end_of_last_line(path: Path, chunk: int = 1 << 16) -> int:
+    """The offset just past the file's last newline (0: none), read from the end."""
+    with open(path, "rb") as file:
+        pos = file.seek(0, os.SEEK_END)
+        while pos > 0:
+            step = min(pos, chunk)
+            pos -= step
+            file.seek(pos)
+            found = file.read(step).rfind(b"\n")
+            if found >= 0:
+                return pos + found + 1
+    return 0
 
 
 def discard_journal(path: str | Path) -> int:

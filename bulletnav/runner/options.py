@@ -19,7 +19,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, replace
 
-from bulletnav.core.params import CONTROL_DT, POINT_RADIUS, ROBOT_KINDS, TRICYCLE_SPEED
+from bulletnav.core.params import CONTROL_DT, MAX_SEED, POINT_RADIUS, ROBOT_KINDS, TRICYCLE_SPEED
 from bulletnav.core.robot.kinematics import TricycleParams
 from bulletnav.core.sonar.model import MAX_MULTIPATH, SonarConfig
 from bulletnav.navigators.registry import loads_weights, navigator_names, point_step
@@ -83,8 +83,8 @@ class EpisodeOptions:
             raise ValueError("--pose odometry: the point robot has no odometry (it moves exactly)")
         if self.variant:
             self._check_variant()
-        if self.seed < 0:
-            raise ValueError(f"--seed: must be >= 0, got {self.seed}")
+        if not 0 <= self.seed <= MAX_SEED:
+            raise ValueError(f"--seed: must lie in [0, {MAX_SEED}], got {self.seed}")
         if not (isinstance(self.multipath, int) and 0 <= self.multipath <= MAX_MULTIPATH):
             raise ValueError(f"--multipath: must lie in [0, {MAX_MULTIPATH}], got {self.multipath}")
         if not 0 <= self.max_steps <= MAX_STEPS:
