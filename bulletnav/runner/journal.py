@@ -34,7 +34,7 @@ from bulletnav.fileio import atomic_write_text, dumps_json
 HEADER = {"bulletnav": "results journal", "version": 1}
 HEADER_LINE = dumps_json(HEADER, indent=None)
 MAX_BYTES = 256 << 20  # [bytes] a journal's rows are held in memory while a campaign runs
-MAX_LINE_BYTES = 64 << 20  # [bytes] the longest row: a recorded path of MAX_STEPS steps is ~42 MB
+MAX_LINE_BYTES = 16 << 20  # [bytes] the longest row: a recorded path (~40 bytes a step) of 400 000 steps
 
 
 def _number(v: object) -> TypeGuard[float]:

@@ -26,6 +26,7 @@ from hypothesis import strategies as st
 from reliability_helpers import POINT_TEACHER, WORLD, cli
 
 from bulletnav.resources import models_dir, urdf_path
+from bulletnav.runner import journal_lock
 from bulletnav.runner.journal import HEADER_LINE, read_journal
 
 HANG = 30.0  # [s] the property's bound
@@ -207,9 +208,17 @@ JSON_VALUES = st.sampled_from([None, "x", "", -1, 0, 1e308, -1e308, 10 ** 30, 2 
 @st.composite
 def mutated_journal(draw, text: str) -> bytes:
     lines = text.splitlines()
-    how = draw(st.sampled_from(["field", "field", "drop_field", "line", "header", "bytes"]))
+    how = draw(st.sampled_from(["field", "field", "drop_field", "line", "header", "bytes", "flip", "other_job"]))
     i = draw(st.integers(1, len(lines) - 1))
-    if how in ("field", "drop_field"):
+    if how == "flip":  # one bit of one byte
+        data = bytearray(text.encode())
+        data[draw(st.integers(0, len(data) - 1))] ^= 1 << draw(st.integers(0, 7))
+        return bytes(data)
+    if how == "other_job":  # a row of another world or other options, or a header of more fields
+        lines = lines[:i] + [_other_job(json.loads(lines[i]), draw(st.booleans()))] + lines[i:]
+        if draw(st.booleans()):
+            lines[0] = json.dumps({**json.loads(HEADER_LINE), "job": "lab"})
+    elif how in ("field", "drop_field"):
         row = json.loads(lines[i])
         name = draw(st.sampled_from(sorted(row) + ["trajectory"]))
         if how == "drop_field":
@@ -219,7 +228,9 @@ def mutated_journal(draw, text: str) -> bytes:
         lines[i] = json.dumps(row)
     elif how == "line":
         op = draw(st.sampled_from(["drop", "dup", "swap", "blank", "cut"]))
+        op = draw(st.sampled_from([op, "cut_middle"])) if op == "cut" and len(lines) > 2 else op
         lines = {"drop": lines[:i] + lines[i + 1:], "dup": lines[:i + 1] + lines[i:],
+                 "cut_middle": lines[:1] + [lines[1][:draw(st.integers(0, len(lines[1]) - 1))]] + lines[2:],
                  "swap": lines[:i - 1] + [lines[i], lines[i - 1]] + lines[i + 1:],
                  "blank": lines[:i] + [""] + lines[i:],
                  "cut": lines[:i] + [lines[i][:draw(st.integers(0, len(lines[i])))]]}[op]
@@ -231,6 +242,13 @@ def mutated_journal(draw, text: str) -> bytes:
     else:
         return draw(mutated_text(text))
     return ("\n".join(lines) + "\n").encode()
+
+
+def _other_job(row: dict, other_world: bool) -> str:
+    """The row of a job this eval does not run: another world's, or other options' (seed)."""
+    world = "elsewhere" if other_world else row["world"]
+    key = f"{world}/{row['task']}/{'f' * 16}"
+    return json.dumps({**row, "world": world, "key": key, "seed": row["seed"] + 7})
 
 
 def test_hostile_results_journals(journal_text, tmp_path_factory, capfd):
@@ -251,17 +269,24 @@ def test_hostile_results_journals(journal_text, tmp_path_factory, capfd):
 
 
 def _journal_leftover(o: Outcome, path: Path, before: bytes) -> list[str]:
-    """Refused: the file as it was. Run: a whole journal, header first, both runs in order."""
+    """Refused: the file as it was. Run: a whole journal, header first, every row it held
+    kept (issue 25), each key once, and this eval's two runs last, in order; no lock left."""
+    if journal_lock.lock_path(path).exists():
+        return ["the journal's lock file left behind"]
     if o.code == 2:
         return [] if path.read_bytes() == before else ["r.jsonl changed though refused"]
     if o.code not in (0, 1):
         return []
     try:
-        rows = read_journal(path).rows
+        keys = [r["key"] for r in read_journal(path).rows]
+        earlier = path.with_name("before.jsonl")
+        earlier.write_bytes(before)
+        lost = {r["key"] for r in read_journal(earlier).rows} - set(keys)
     except Exception as err:
         return [f"r.jsonl: {err}"]
-    ok = path.read_text().startswith(HEADER_LINE + "\n") and [r["task"] for r in rows] == [0, 1]
-    return [] if ok else ["r.jsonl not the whole journal"]
+    ok = path.read_text().startswith(HEADER_LINE + "\n") and len(set(keys)) == len(keys) and not lost
+    return [] if ok and [k.split("/")[:2] for k in keys[-2:]] == [["duo", "0"], ["duo", "1"]] else [
+        f"r.jsonl not the whole journal (lost {sorted(lost)})"]
 
 
 # ---- .npz datasets ----------------------------------------------------------------------
