@@ -72,6 +72,7 @@ def _drop(lock: Path) -> None:
     fd, _ = _HELD.pop(lock)
     with contextlib.suppress(FileNotFoundError):
         os.unlink(lock)  # while still locked: who opened it meanwhile sees it is gone (_acquire)
+    fcntl.flock(fd, fcntl.LOCK_UN)  # now, even if a child process holds a copy of fd
     os.close(fd)
 
 
