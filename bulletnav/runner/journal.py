@@ -1,7 +1,9 @@
 """The results file of a campaign: a journal of JSON lines, a header line, then one row
 per finished job, keyed by world, task and options. It is appended as jobs finish, so
 a later campaign with the same file skips the jobs already done there (errors are
-retried); at the end it is rewritten atomically, in job order.
+retried); at the end it is rewritten atomically: the rows of other jobs (other worlds,
+other options) first, as they were, then the campaign's own in job order. One process
+at a time holds it (journal_lock.py).
 
 The header line identifies a journal: a file without it is refused, never
 overwritten (a results file given by mistake, `--results victim.toml`). A
@@ -107,7 +109,8 @@ def _complete_lines(path: Path) -> Generator[bytes, None, None]:
     if not path.is_file():
         raise UserError(f"{path}: not a regular file")
     if path.stat().st_size > MAX_BYTES:
-        raise UserError(f"{path}: larger than {MAX_BYTES >> 20} MiB; not a results journal")
+        raise UserError(f"{path}: larger than {MAX_BYTES >> 20} MiB, more than a results journal "
+                        "holds; give a new file")
     with open(path, "rb") as file:
         for number, line in enumerate(iter(lambda: file.readline(MAX_LINE_BYTES + 1), b""), start=1):
             if len(line) > MAX_LINE_BYTES:

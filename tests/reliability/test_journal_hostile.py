@@ -163,3 +163,11 @@ def test_a_100_mb_garbage_journal_is_refused_for_a_lines_memory(world, tmp_path,
             "after_two_good_lines": ":3: damaged results row"}[kind]
     assert message.startswith(str(garbage)) and line in message, message
     assert int(grown) < 2 * journal.MAX_LINE_BYTES + (8 << 20)  # bytes: a line, never the file
+
+
+def test_a_journal_over_the_total_budget_is_refused_by_its_size(world, tmp_path, capfd, monkeypatch):
+    results = tmp_path / "big.jsonl"
+    results.write_bytes(journal.HEADER_LINE.encode() + b"\n" + b"x" * 200)
+    monkeypatch.setattr(journal, "MAX_BYTES", 100)  # stands for 256 MiB: its size refuses it
+    code, out, err = _eval(capfd, world, "--results", results)
+    assert code == 2 and out == "" and f"--results {results}: larger than 0 MiB" in one_error_line(err)
