@@ -5,17 +5,20 @@ take 64 bits in every command and stay readable, and a garbage journal is refuse
 its first bad line for a line's memory, not the file's."""
 import json
 import os
+import signal
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 import pytest
-from reliability_helpers import WORLD, cli, one_error_line
+from reliability_helpers import BULLETNAV, WORLD, cli, one_error_line
 
 from bulletnav.cli import build_parser
 from bulletnav.core.params import MAX_SEED
 from bulletnav.core.world.loader import load_world
 from bulletnav.errors import UserError
+from bulletnav.resources import worlds_dir
 from bulletnav.runner import journal, journal_lock
 from bulletnav.runner.campaign import run_campaign
 from bulletnav.runner.jobs import jobs_for
@@ -82,6 +85,38 @@ def test_a_second_process_on_a_journal_is_refused_at_once(world, holder, capfd):
     assert results.read_text() == journal.HEADER_LINE + "\n"
 
 
+def _wait_for_lock(results: Path, proc: subprocess.Popen) -> None:
+    """Until proc holds the journal's lock (its pid in the lock file): an event, polled."""
+    lock, deadline = journal_lock.lock_path(results), time.monotonic() + 300
+    while time.monotonic() < deadline and proc.poll() is None:
+        if lock.exists() and lock.read_text().strip() == str(proc.pid):
+            return
+        time.sleep(0.05)
+    raise AssertionError(f"{proc.pid} never held {lock} (exit {proc.poll()})")
+
+
+def test_two_evals_on_one_journal_the_second_is_refused(tmp_path):
+    """The issue's case with two real `bulletnav eval` processes; the first is a long
+    campaign (the 7 lab worlds, one run at a time), stopped once the second is refused."""
+    results = tmp_path / "r.jsonl"
+    argv = [BULLETNAV, "eval", *sorted(str(p) for p in worlds_dir().glob("lab-*.toml")), "--workers", "1",
+            "--batch", "off", "--no-progress", "--json", "--results", str(results)]
+    first = subprocess.Popen(argv, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    try:
+        _wait_for_lock(results, first)
+        second = subprocess.run(argv, capture_output=True, text=True, timeout=300)
+        assert first.poll() is None, "the first campaign ended before the second started"
+    finally:
+        first.send_signal(signal.SIGTERM)
+        _, first_err = first.communicate(timeout=300)
+    assert second.returncode == 2 and second.stdout == ""
+    assert one_error_line(second.stderr) == f"bulletnav: error: --results {results}: in use by another " \
+                                            f"bulletnav process (pid {first.pid})"
+    assert first.returncode == 143, first_err
+    assert not results.exists() or journal.read_journal(results)  # the first's journal whole, if begun
+    assert not journal_lock.lock_path(results).exists()
+
+
 def test_lab_and_the_campaign_api_refuse_a_held_journal_too(world, holder, capfd):
     results, pid = holder
     assert cli(["lab", "--out", results.parent, "--no-progress"]) == 2
@@ -138,6 +173,7 @@ def test_the_largest_seed_resumes_from_its_own_journal(world, tmp_path, capfd):
 
 PEAK = """import resource, sys
 from bulletnav.errors import UserError
+from bulletnav.resources import worlds_dir
 from bulletnav.runner.journal import read_journal
 before = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
 try:
