@@ -29,6 +29,7 @@ from bulletnav.fileio import atomic_write_bytes, atomic_write_text, dumps_json
 from bulletnav.learning.dagger import aggregation_worlds
 from bulletnav.learning.training import PAPER_EPOCHS, TrainRequest, shipped_recipes, train_request
 from bulletnav.nets.weights import NetWeights, load_weights, save_weights
+from bulletnav.runner import journal_lock
 from bulletnav.runner.campaign import run_campaign, summarize
 from bulletnav.runner.jobs import Job
 from bulletnav.studies.paper import EXPERIMENT, PAPER, POINT, QUICK_TASKS, QUICK_WORLDS, shipped_worlds, world_set
@@ -131,13 +132,15 @@ def run_curves(out: Path, seed: int = 0, quick: bool = False, workers: int | Non
     """Every point of every net; writes the files of the module docstring, returns curves.json."""
     (out / "nets").mkdir(parents=True, exist_ok=True)
     rows = []
-    for net in nets:
-        points = _points(out, net, seed, quick)
-        jobs = [benchmark_jobs(net, p, seed, quick) for _, _, _, p in points]
-        runs = run_campaign([j for js in jobs for j in js], workers, out / "runs.jsonl", progress, f"curves {net}")
-        for (design, n, r, path), js in zip(points, jobs, strict=True):
-            rows.append(curve_row(net, design, n, r, path, runs[:len(js)]))
-            runs = runs[len(js):]
+    with journal_lock.locked(out / "runs.jsonl"):  # one study's campaigns, no other process between
+        for net in nets:
+            points = _points(out, net, seed, quick)
+            jobs = [benchmark_jobs(net, p, seed, quick) for _, _, _, p in points]
+            runs = run_campaign([j for js in jobs for j in js], workers, out / "runs.jsonl", progress,
+                                f"curves {net}")
+            for (design, n, r, path), js in zip(points, jobs, strict=True):
+                rows.append(curve_row(net, design, n, r, path, runs[:len(js)]))
+                runs = runs[len(js):]
     doc = {"rows": rows, "seed": seed, "quick": quick, "paper_success": PAPER_SUCCESS,
            "settings": {n: SETTING[n] for n in nets}}
     _write(out, doc)
