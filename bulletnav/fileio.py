@@ -10,10 +10,12 @@ so that the same inputs give the same bytes.
 """
 from __future__ import annotations
 
+import contextlib
 import errno
 import json
 import math
 import os
+import secrets
 import stat
 from pathlib import Path
 from typing import Any
@@ -81,16 +83,150 @@ def dumps_json(doc: Any, indent: int | None = 2) -> str:
     return text + "\n" if indent is not None else text
 
 
-def atomic_write_bytes(path: str | Path, data: bytes) -> None:
-    """Write via a temporary file and rename: nothing half-written."""
+# ---- outputs ------------------------------------------------------------------------
+
+# the errors of a write the OS refuses, in words a user can act on
+WRITE_ERRORS = {errno.ENOSPC: "no space left on the device", errno.EDQUOT: "disk quota exceeded",
+                errno.EFBIG: "file too large for the device", errno.ENAMETOOLONG: "file name too long",
+                errno.EROFS: "read-only file system", errno.EACCES: "permission denied",
+                errno.EPERM: "operation not permitted", errno.ENOTDIR: "a part of the path is not a folder",
+                errno.ENOENT: "no such file or folder", errno.EISDIR: "is a folder",
+                errno.EIO: "input/output error", errno.EINVAL: "invalid file name"}
+_NOT_REGULAR = "not a regular file; bulletnav writes only regular files"
+_TEMP_PREFIX = ".bn-"  # a temporary file: ".bn-" + 8 hex + ".tmp", 16 bytes whatever the final name
+
+
+class OutputFileError(OSError):
+    """An output that cannot be written: its target is not a regular file, or the OS
+    refused (full disk, name too long, read-only). .filename is the path the user gave;
+    str() is one line without the errno number."""
+
+    def __str__(self) -> str:
+        return f"{self.filename}: {self.strerror}"
+
+
+def output_error(err: OSError, path: str | Path) -> OutputFileError:
+    """`err` (from writing `path` or its temporary file) as an OutputFileError naming `path`."""
+    if isinstance(err, OutputFileError):
+        return err
+    code = err.errno or errno.EIO
+    return OutputFileError(code, WRITE_ERRORS.get(code, err.strerror or str(err)), str(path))
+
+
+def check_output_file(path: str | Path, size: int = 0) -> Path:
+    """Raise OutputFileError now, before any work, unless `path` can be written: a new name
+    or a regular file (a device, FIFO, socket or folder, also behind a symlink, is refused),
+    a name the file system takes, in a folder where a temporary file can be made, with
+    `size` bytes free. Creates nothing that stays."""
     p = Path(path)
-    tmp = p.with_name(f".{p.name}.tmp{os.getpid()}")
+    _check_target(p)
+    folder = p.parent
+    _check_folder(p, folder)
+    _check_name(p, folder)
     try:
-        tmp.write_bytes(data)
+        fd, tmp = _make_temp(folder)
+        os.close(fd)
+        os.unlink(tmp)
+        if size and _free_bytes(folder) < size:
+            raise OSError(errno.ENOSPC, "no space")
+    except OSError as err:
+        raise output_error(err, p) from None
+    return p
+
+
+def check_output_folder(folder: str | Path) -> Path:
+    """Raise OutputFileError unless files can be made in the existing `folder` (probed)."""
+    p = Path(folder)
+    try:
+        fd, tmp = _make_temp(p)
+        os.close(fd)
+        os.unlink(tmp)
+    except OSError as err:
+        raise output_error(err, p) from None
+    return p
+
+
+def _check_folder(p: Path, folder: Path) -> None:
+    if not folder.is_dir():
+        code, what = ((errno.ENOTDIR, "is not a folder") if folder.exists() or folder.is_symlink()
+                      else (errno.ENOENT, "does not exist"))
+        raise OutputFileError(code, f"folder {folder} {what}", str(p))
+
+
+def _check_target(p: Path) -> None:
+    try:
+        st = os.stat(p)  # follows a symlink: a link to /dev/null is a device
+    except FileNotFoundError:
+        return  # a new name (or a dangling link, which the rename replaces)
+    except OSError as err:
+        raise output_error(err, p) from None
+    if stat.S_ISDIR(st.st_mode):
+        raise OutputFileError(errno.EISDIR, f"is a folder, {_NOT_REGULAR}", str(p))
+    if not stat.S_ISREG(st.st_mode):
+        kind = next((name for test, name in _KINDS if test(st.st_mode)), "a special file")
+        raise OutputFileError(errno.EINVAL, f"is {kind}, {_NOT_REGULAR}", str(p))
+
+
+def _check_name(p: Path, folder: Path) -> None:
+    try:
+        limit = os.pathconf(folder, "PC_NAME_MAX")
+    except (OSError, ValueError):
+        limit = 255
+    if len(os.fsencode(p.name)) > limit:
+        raise OutputFileError(errno.ENAMETOOLONG, f"file name too long (over {limit} bytes)", str(p))
+
+
+def _free_bytes(folder: Path) -> int:
+    st = os.statvfs(folder)
+    return st.f_bavail * st.f_frsize
+
+
+def _make_temp(folder: Path) -> tuple[int, Path]:
+    """A new hidden file with a short name in `folder` (the umask applies, as to any file)."""
+    flags = os.O_WRONLY | os.O_CREAT | os.O_EXCL | getattr(os, "O_CLOEXEC", 0)
+    for _ in range(100):
+        tmp = folder / f"{_TEMP_PREFIX}{secrets.token_hex(4)}.tmp"
+        try:
+            return os.open(tmp, flags, 0o666), tmp
+        except FileExistsError:
+            continue
+    raise FileExistsError(errno.EEXIST, "no free temporary name", str(folder))
+
+
+def atomic_write_bytes(path: str | Path, data: bytes) -> None:
+    """Write `data` to `path` whole or not at all: a temporary file in the same folder,
+    fsync, then rename. Refuses a target that is not a regular file; any failure (full
+    disk, name, permissions) is an OutputFileError naming `path`, and leaves neither a
+    partial file nor the temporary one."""
+    p = Path(path)
+    _check_target(p)
+    _check_name(p, p.parent)
+    tmp = None
+    try:
+        fd, tmp = _make_temp(p.parent)
+        with os.fdopen(fd, "wb") as f:
+            f.write(data)
+            f.flush()
+            os.fsync(f.fileno())
         os.replace(tmp, p)
+        tmp = None
+        _sync_folder(p.parent)
+    except OSError as err:
+        raise output_error(err, p) from None
     finally:
-        if tmp.exists():
-            tmp.unlink()
+        if tmp is not None:
+            with contextlib.suppress(OSError):
+                os.unlink(tmp)
+
+
+def _sync_folder(folder: Path) -> None:
+    """Make the rename itself durable (best effort: not every file system allows it)."""
+    with contextlib.suppress(OSError):
+        fd = os.open(folder, os.O_RDONLY)
+        try:
+            os.fsync(fd)
+        finally:
+            os.close(fd)
 
 
 def atomic_write_text(path: str | Path, text: str) -> None:

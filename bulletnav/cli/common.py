@@ -4,33 +4,56 @@ Exit codes (docs/spec.md §2.1): 0 success, 1 the work ran and found a failure,
 2 bad input; 130 interrupted (Ctrl-C), 143 terminated (SIGTERM, handled like
 Ctrl-C: one line, workers stopped, a campaign's results file intact).
 
-With --json exactly one JSON document reaches stdout: while a
-handler runs, file descriptor 1 is pointed at stderr, so library banners and
-stray prints (PyBullet writes some from C) cannot reach it.
+With --json exactly one JSON document reaches stdout (cli/stdio.py). An output
+the OS refuses (full disk, a name too long, a read-only folder) is one line naming
+the option and the path, exit 2, and nothing half-written (fileio.atomic_write_bytes).
 """
 from __future__ import annotations
 
 import argparse
 import contextlib
 import math
-import os
-import signal
 import sys
-import threading
 from collections.abc import Iterator
 from pathlib import Path
-from typing import Any, TextIO
+from typing import Any
 
+from bulletnav.cli.outputs import (  # noqa: F401 (re-exported)
+    output_dir,
+    output_failure,
+    planned_dir,
+    plot_path,
+    writable_folder,
+    writable_path,
+)
+from bulletnav.cli.stdio import (  # noqa: F401 (re-exported)
+    EXIT_TERMINATED,
+    emit_json,
+    sigterm_raises,
+    stdout_failure,
+    stdout_to_stderr,
+)
 from bulletnav.core.params import POINT_RADIUS
 from bulletnav.errors import Terminated, UserError
-from bulletnav.fileio import PLOT_FORMATS, atomic_write_bytes, atomic_write_text, dumps_json, plot_format  # noqa: F401 (re-exported)
+from bulletnav.fileio import (  # noqa: F401 (re-exported)
+    PLOT_FORMATS,
+    WRITE_ERRORS,
+    OutputFileError,
+    atomic_write_bytes,
+    atomic_write_text,
+    check_output_file,
+    check_output_folder,
+    dumps_json,
+    output_error,
+    plot_format,
+)
 from bulletnav.runner.dask_backend import check_address, connect
 from bulletnav.runner.journal import read_journal
 from bulletnav.runner.options import BOUNDS
 
 EXIT_OK, EXIT_FAILURE, EXIT_BAD_INPUT = 0, 1, 2
 MAX_WORKERS = 256  # --workers: processes of a campaign's pool
-EXIT_INTERRUPTED, EXIT_TERMINATED = 130, 143  # 128 + SIGINT, 128 + SIGTERM
+EXIT_INTERRUPTED = 130  # 128 + SIGINT (EXIT_TERMINATED: cli/stdio.py)
 
 
 class ArgParser(argparse.ArgumentParser):
@@ -41,45 +64,19 @@ class ArgParser(argparse.ArgumentParser):
         raise SystemExit(EXIT_BAD_INPUT)
 
 
-class _Out:
-    """Where JSON goes: the real stdout, saved before fd 1 was redirected."""
-    stream: TextIO | None = None
-
-
-@contextlib.contextmanager
-def stdout_to_stderr() -> Iterator[None]:
-    """Point fd 1 at stderr for the duration; JSON goes to the saved fd."""
-    sys.stdout.flush()
-    saved = os.dup(1)
-    os.dup2(2, 1)
-    _Out.stream = os.fdopen(os.dup(saved), "w", encoding="utf-8")
-    try:
-        yield
-    finally:
-        sys.stdout.flush()
-        os.dup2(saved, 1)
-        os.close(saved)
-        _Out.stream.flush()
-        _Out.stream.close()
-        _Out.stream = None
-
-
-def emit_json(doc: Any) -> None:
-    """Write one JSON document (sorted keys: same input, same bytes)."""
-    stream = _Out.stream or sys.stdout
-    stream.write(dumps_json(doc))
-    stream.flush()
-
-
 def run_handler(args: argparse.Namespace) -> int:
-    """Call args.func(args); UserError -> one line on stderr and exit 2."""
+    """Call args.func(args); UserError, or an output the OS refused -> one line on stderr
+    and exit 2."""
     use_json = bool(getattr(args, "json", False))
     try:
         with sigterm_raises(), (stdout_to_stderr() if use_json else contextlib.nullcontext()):
             return int(args.func(args) or 0)
     except UserError as err:
-        sys.stderr.write(f"bulletnav: error: {_one_line(str(err))}\n")
-        return EXIT_BAD_INPUT
+        return _fail(str(err))
+    except OSError as err:
+        if not (isinstance(err, OutputFileError) or err.errno in WRITE_ERRORS):
+            raise
+        return _fail(stdout_failure(err, use_json) or output_failure(err))
     except Terminated:
         sys.stderr.write("bulletnav: terminated\n")
         return EXIT_TERMINATED
@@ -88,23 +85,9 @@ def run_handler(args: argparse.Namespace) -> int:
         return EXIT_INTERRUPTED
 
 
-@contextlib.contextmanager
-def sigterm_raises() -> Iterator[None]:
-    """While a command runs, SIGTERM raises Terminated (a KeyboardInterrupt): the clean-up
-    of Ctrl-C runs. Signal handlers belong to the main thread; elsewhere nothing changes."""
-    if threading.current_thread() is not threading.main_thread():
-        yield
-        return
-    previous = signal.signal(signal.SIGTERM, _terminate)
-    try:
-        yield
-    finally:
-        signal.signal(signal.SIGTERM, previous)
-
-
-def _terminate(signum, frame) -> None:
-    signal.signal(signal.SIGTERM, signal.SIG_DFL)  # a second SIGTERM ends the process outright
-    raise Terminated()
+def _fail(message: str) -> int:
+    sys.stderr.write(f"bulletnav: error: {_one_line(message)}\n")
+    return EXIT_BAD_INPUT
 
 
 def _one_line(text: str) -> str:
@@ -228,31 +211,6 @@ def scheduler_from(args: argparse.Namespace) -> Iterator[Any]:
 
 def add_seed(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--seed", type=nonneg_int, default=0, help="random seed (default 0)")
-
-
-def writable_path(path: str | Path, option: str) -> Path:
-    """Check an output file's path: not a folder, in a folder that exists and is
-    writable; UserError otherwise."""
-    p = Path(path)
-    if p.is_dir():
-        raise UserError(f"{option} {p}: is a folder, expected a file name")
-    parent = p.parent if str(p.parent) else Path(".")
-    if not parent.is_dir():
-        raise UserError(f"{option} {p}: folder {parent} does not exist")
-    if not os.access(parent, os.W_OK):
-        raise UserError(f"{option} {p}: folder {parent} is not writable")
-    return p
-
-
-
-def plot_path(path: str | Path, option: str) -> tuple[Path, str]:
-    """A figure file to write and its format, from its extension (png, svg, pdf); any
-    other extension is a UserError before anything runs."""
-    p = writable_path(path, option)
-    try:
-        return p, plot_format(p)
-    except ValueError as err:
-        raise UserError(f"{option} {p}: {err}") from None
 
 
 def add_plot_format(parser: argparse.ArgumentParser) -> None:

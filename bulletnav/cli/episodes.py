@@ -12,7 +12,6 @@ worlds/lab-a.toml).
 from __future__ import annotations
 
 import argparse
-import os
 import sys
 from pathlib import Path
 
@@ -31,9 +30,9 @@ from bulletnav.cli.common import (
     results_path,
     scheduler_from,
     worker_count,
-    writable_path,
 )
 from bulletnav.cli.eval_suite import load_suite, suite_document
+from bulletnav.cli.outputs import check_recording_room, output_dir, planned_dir, writable_path
 from bulletnav.core.params import CONTEXT_STEP, CONTROL_DT, REACTIVE_STEP, TRICYCLE_SPEED
 from bulletnav.core.robot.kinematics import TricycleParams
 from bulletnav.core.sonar.model import MAX_MULTIPATH
@@ -242,31 +241,6 @@ def check_model(opts) -> None:
         build_navigator(opts)
 
 
-def planned_dir(text: str, option: str) -> Path:
-    """An output folder that output_dir will make once the work starts: a UserError now
-    if it could not be, so that bad input leaves no empty folder behind."""
-    p = probe = Path(text)
-    while not probe.exists() and probe != probe.parent:
-        probe = probe.parent
-    if not probe.is_dir():
-        raise UserError(f"{option} {text}: cannot create the folder ({probe} is not a folder)")
-    if not os.access(probe, os.W_OK | os.X_OK):
-        raise UserError(f"{option} {text}: folder {probe} is not writable")
-    return p
-
-
-def output_dir(text: str, option: str) -> Path:
-    """Create an output folder; UserError when it cannot be."""
-    p = Path(text)
-    try:
-        p.mkdir(parents=True, exist_ok=True)
-    except OSError as err:
-        raise UserError(f"{option} {text}: cannot create the folder ({err.strerror})") from None
-    if not os.access(p, os.W_OK):
-        raise UserError(f"{option} {text}: folder is not writable")
-    return p
-
-
 def _say(text: str, use_json: bool) -> None:
     """Human text: stdout normally, stderr under --json (stdout is the JSON's)."""
     print(text, file=sys.stderr if use_json else sys.stdout, flush=True)
@@ -283,7 +257,8 @@ def _run(args) -> int:
     recorder = None
     if args.record:
         from bulletnav.record.episode import EpisodeRecorder
-        path = writable_path(args.record, "--record")
+        from bulletnav.record.io import MIN_FREE_BYTES
+        path = writable_path(args.record, "--record", MIN_FREE_BYTES)
         try:
             recorder = EpisodeRecorder(path, world, opts.robot, args.task, opts.seed,
                                        urdf=opts.urdf or None)
@@ -303,6 +278,8 @@ def _run(args) -> int:
 def _campaign(args, worlds, opts, results, desc, scheduler=None, only=None):
     """The campaign's summary; `only`: the (world, task) pairs to run (default every task)."""
     record_dir = output_dir(args.record_dir, "--record-dir") if args.record_dir else None
+    if record_dir:
+        check_recording_room(record_dir, "--record-dir")
     jobs = [j for j in jobs_for(worlds, opts, record_dir) if only is None or (j.world.name, j.task) in only]
     runs = campaign.run_campaign(jobs, workers=args.workers, results=results,
                                  progress=not args.no_progress, desc=desc, scheduler=scheduler,
@@ -359,6 +336,8 @@ def _lab(args) -> int:
         check_model(lab_options(args.model, args.seed, navigator=args.navigator))
     out = output_dir(args.out, "--out")  # only now that the input is checked
     record_dir = output_dir(args.record_dir, "--record-dir") if args.record_dir else None
+    if record_dir:
+        check_recording_room(record_dir, "--record-dir")
     _start_over(journal, args.fresh)
     doc, text = run_lab(out, model=args.model, seed=args.seed, workers=args.workers,
                         record_dir=record_dir, progress=not args.no_progress,

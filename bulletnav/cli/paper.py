@@ -28,7 +28,7 @@ from bulletnav.cli.common import (
     scheduler_from,
     worker_count,
 )
-from bulletnav.cli.episodes import output_dir, planned_dir
+from bulletnav.cli.outputs import output_dir, planned_dir
 from bulletnav.fileio import atomic_write_bytes
 from bulletnav.studies.curves import markdown as curve_markdown
 from bulletnav.studies.paper import markdown_table, run_tables

@@ -14,8 +14,8 @@ from bulletnav.cli.common import (
     emit_json,
     int_in,
     positive_float,
-    writable_path,
 )
+from bulletnav.cli.outputs import output_dir, planned_dir
 from bulletnav.core.sonar.model import MAX_MULTIPATH
 from bulletnav.errors import UserError
 from bulletnav.studies.sonar_report import run_study
@@ -49,15 +49,7 @@ def register(sub) -> None:
 
 
 def _out_dir(text: str) -> Path:
-    out = Path(text)
-    if out.exists() and not out.is_dir():
-        raise UserError(f"--out {out}: exists and is not a folder")
-    if not out.exists():
-        writable_path(out, "--out")
-        out.mkdir()
-    elif not writable_path(out / "x", "--out"):
-        raise UserError(f"--out {out}: not writable")
-    return out
+    return output_dir(str(planned_dir(text, "--out")), "--out")
 
 
 def _check_steps(args) -> None:

@@ -27,7 +27,8 @@ from bulletnav.cli.common import (
     scheduler_from,
     worker_count,
 )
-from bulletnav.cli.episodes import NAVIGATOR_NOTE, output_dir, planned_dir
+from bulletnav.cli.episodes import NAVIGATOR_NOTE
+from bulletnav.cli.outputs import output_dir, planned_dir
 from bulletnav.fileio import dumps_json
 from bulletnav.navigators.registry import navigator_names
 from bulletnav.studies.surfaces import BASE, markdown, run_study

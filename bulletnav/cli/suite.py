@@ -25,11 +25,11 @@ from bulletnav.cli.common import (
     plot_path,
     positive_int,
 )
+from bulletnav.cli.outputs import output_dir, planned_dir
 from bulletnav.cli.suite_prune import add_prune
 from bulletnav.core.world.loader import dump_world
 from bulletnav.core.world.suite import make_suite, suite_csv, tier_means
 from bulletnav.core.world.suite_families import FAMILIES
-from bulletnav.errors import UserError
 
 
 def register(sub) -> None:
@@ -69,13 +69,11 @@ def _families(text: str) -> tuple[str, ...]:
 
 
 def make_command(args) -> int:
-    out = Path(args.out)
-    if out.exists() and not out.is_dir():
-        raise UserError(f"--out {out}: exists and is not a folder")
+    planned_dir(args.out, "--out")  # before the suite is made
     entries = make_suite(args.seed, worlds=args.worlds, tasks=args.tasks, families=args.families)
     texts = {f"{e.world.name}.toml": dump_world(e.world) for e in entries}
     csv = suite_csv(entries, {e.world.name: f"{e.world.name}.toml" for e in entries})
-    out.mkdir(parents=True, exist_ok=True)
+    out = output_dir(args.out, "--out")
     for name, text in texts.items():
         atomic_write_text(out / name, text)
     atomic_write_text(out / "suite.csv", csv)

@@ -1,4 +1,11 @@
-"""Streams that write a recording file atomically (save to a temporary file, then rename).
+"""Recording files, written whole or not at all.
+
+The stream is encoded in memory (rerun's binary stream, flushed with a timeout) and the
+bytes are written by fileio.atomic_write_bytes: a temporary file with a short name in
+the target's folder, fsync, rename. rerun's own file sink is not used: on a full disk
+its writer thread dies ("File-writer thread shut down prematurely") and a flush
+without a timeout can then wait for it forever inside rerun's C code, where no Python
+signal handler runs (issue 25: `run --record` on a full disk ignored SIGTERM).
 
 Same episode, same content, but not the same bytes: the stream is made with a fixed
 recording id and without rerun's default properties (their start time is the wall
@@ -9,42 +16,44 @@ either. Two recordings of one episode are equal by `rerun rrd compare`, not by c
 """
 from __future__ import annotations
 
-import os
 from pathlib import Path
 
 import rerun as rr
 
+from bulletnav.fileio import atomic_write_bytes, check_output_file
+
 APPLICATION_ID = "bulletnav"
+FLUSH_TIMEOUT = 120.0  # [s] encoding what was logged: seconds at most; past this rerun is stuck
+MIN_FREE_BYTES = 256 * 1024  # [bytes] the smallest recording (a one-step episode) is larger
 
 
 def check_rrd_path(path: str | Path) -> Path:
-    """A .rrd path in an existing folder (ValueError otherwise; the CLI turns it into a UserError)."""
+    """A .rrd path that can be written now: fileio.check_output_file, with MIN_FREE_BYTES
+    free (ValueError otherwise; the CLI turns it into a UserError)."""
     path = Path(path)
     if path.suffix != ".rrd":
         raise ValueError(f"{path}: a recording file must end in .rrd")
-    if not path.parent.is_dir():
-        raise ValueError(f"{path}: folder {path.parent} does not exist")
-    return path
+    try:
+        return check_output_file(path, MIN_FREE_BYTES)
+    except OSError as err:
+        raise ValueError(str(err)) from None
 
 
-def open_stream(path: Path, rec_id: str, blueprint) -> tuple[rr.RecordingStream, Path]:
-    """A fresh stream of its own (never the global one) saving to a temporary file beside `path`."""
-    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+def encode(rec_id: str, blueprint, send) -> bytes:
+    """The .rrd bytes of a fresh stream of its own (never the global one) with `blueprint`
+    as its default, after send(rec)."""
     rec = rr.RecordingStream(APPLICATION_ID, recording_id=rec_id, send_properties=False)  # no start time
-    rec.save(tmp, default_blueprint=blueprint)
-    return rec, tmp
+    stream = rr.binary_stream(rec)
+    try:
+        rec.send_blueprint(blueprint, make_active=False, make_default=True)
+        send(rec)
+        data = stream.read(flush=True, flush_timeout_sec=FLUSH_TIMEOUT) or b""
+    finally:
+        rec.disconnect()
+    return data + (stream.read(flush=False) or b"")
 
 
 def write_atomically(path: Path, rec_id: str, blueprint, send) -> Path:
-    """Open a stream, call send(rec), and rename the file into place only if it all worked."""
-    rec, tmp = open_stream(path, rec_id, blueprint)
-    try:
-        send(rec)
-        rec.flush()
-        rec.disconnect()
-        os.replace(tmp, path)
-    except BaseException:
-        rec.disconnect()
-        tmp.unlink(missing_ok=True)
-        raise
+    """Encode the stream and write it to `path` only if it all worked."""
+    atomic_write_bytes(path, encode(rec_id, blueprint, send))
     return path
