@@ -113,7 +113,7 @@ def output_error(err: OSError, path: str | Path) -> OutputFileError:
     return OutputFileError(code, WRITE_ERRORS.get(code, err.strerror or str(err)), str(path))
 
 
-def check_output_file(path: str | Path, size: int = 0) -> Path:
+def check_output_file(path: str | Path, size: int = 1) -> Path:
     """Raise OutputFileError now, before any work, unless `path` can be written: a new name
     or a regular file (a device, FIFO, socket or folder, also behind a symlink, is refused),
     a name the file system takes, in a folder where a temporary file can be made, with

@@ -14,7 +14,7 @@ from bulletnav.errors import UserError
 from bulletnav.fileio import OutputFileError, check_output_file, check_output_folder, output_error, plot_format
 
 
-def writable_path(path: str | Path, option: str, size: int = 0) -> Path:
+def writable_path(path: str | Path, option: str, size: int = 1) -> Path:
     """Check an output file's path before any work (fileio.check_output_file: a new name or
     a regular file, a name the file system takes, a folder a temporary file can be made
     in, `size` bytes free); UserError otherwise. Later write errors name `option`."""

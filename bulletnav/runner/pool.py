@@ -22,8 +22,10 @@ import fcntl
 import glob
 import multiprocessing as mp
 import os
+import re
 import shutil
 import signal
+import stat
 import tempfile
 import threading
 import time
@@ -132,10 +134,25 @@ def _locked_folder() -> tuple[int, str]:
 
 
 def sweep(tmp: str) -> None:
-    """Remove the temporary folders of campaigns that ended without removing them."""
+    """Remove the temporary folders of campaigns that ended without removing them: only
+    folders this code makes (a mkdtemp name of ours, a real folder owned by this user,
+    not a link), never a user's folder that merely starts with PREFIX."""
     for path in glob.glob(os.path.join(glob.escape(tmp), PREFIX + "*")):
-        if _abandoned(path):
+        if _made_here(path) and _abandoned(path):
             shutil.rmtree(path, ignore_errors=True)
+
+
+_OUR_NAME = re.compile(re.escape(PREFIX) + r"(run-)?[a-z0-9_]{8}")  # tempfile.mkdtemp's 8 characters
+
+
+def _made_here(path: str) -> bool:
+    if not _OUR_NAME.fullmatch(os.path.basename(path)):
+        return False
+    try:
+        st = os.lstat(path)
+    except OSError:
+        return False
+    return stat.S_ISDIR(st.st_mode) and st.st_uid == os.getuid()
 
 
 def _abandoned(path: str) -> bool:
