@@ -314,7 +314,7 @@ def _eval(args) -> int:
 
 
 def _lab(args) -> int:
-    journal = planned_dir(args.out, "--out") / RESULTS_NAME
+    journal = planned_dir(args.out, "--out", files=("lab.json",), folders=("runs",)) / RESULTS_NAME
     check_journal(journal, "--out")
     if args.record_dir:
         planned_dir(args.record_dir, "--record-dir")

@@ -8,6 +8,7 @@ themselves are fileio.atomic_write_bytes: nothing half-written.
 from __future__ import annotations
 
 import os
+from collections.abc import Iterable
 from pathlib import Path
 
 from bulletnav.errors import UserError
@@ -68,17 +69,31 @@ def plot_path(path: str | Path, option: str) -> tuple[Path, str]:
         raise UserError(f"{option} {p}: {err}") from None
 
 
-def planned_dir(text: str, option: str) -> Path:
+def planned_dir(text: str, option: str, files: Iterable[str] = (), folders: Iterable[str] = ()) -> Path:
     """An output folder that output_dir will make once the work starts: a UserError now
     if it could not be, or files could not be made in it (probed in its nearest existing
-    folder), so that bad input leaves no empty folder behind."""
+    folder), so that bad input leaves no empty folder behind. `files` and `folders`: the
+    fixed names the command writes in it, each checked now if it already exists (a device
+    or a folder where a file goes is refused before the work, not after it)."""
     p = probe = Path(text)
     while not (probe.exists() or probe.is_symlink()) and probe != probe.parent:
         probe = probe.parent
     if not probe.is_dir():
         raise UserError(f"{option} {text}: cannot create the folder ({probe} is not a folder)")
     writable_folder(probe, option)
+    if p.is_dir():
+        _check_names(p, option, files, folders)
     return p
+
+
+def _check_names(folder: Path, option: str, files: Iterable[str], folders: Iterable[str]) -> None:
+    for name in folders:
+        sub = folder / name
+        if (sub.exists() or sub.is_symlink()) and not sub.is_dir():
+            raise UserError(f"{option} {sub}: exists and is not a folder")
+    for name in files:
+        if (folder / name).exists() or (folder / name).is_symlink():
+            writable_path(folder / name, option)
 
 
 def output_dir(text: str, option: str) -> Path:

@@ -67,11 +67,12 @@ def register(sub) -> None:
 def _paper(args) -> int:
     wanted = sorted(set(args.table or ([] if args.curves else TABLES)))
     results = results_path(args.results, "--results") if args.results else None
-    curves_dir = planned_dir(args.curves, "--curves") if args.curves else None
+    curves_dir = (planned_dir(args.curves, "--curves", files=("curves.csv", "curves.json", "curves.png"))
+                  if args.curves else None)
     if curves_dir is not None:
         check_journal(curves_dir / "runs.jsonl", "--curves")
     if args.plots:
-        planned_dir(args.plots, "--plots")
+        planned_dir(args.plots, "--plots", files=[f"table{n}.{args.plot_format}" for n in wanted])
     tables = {}
     with scheduler_from(args) as scheduler:  # connected before anything runs
         if "1" in wanted:

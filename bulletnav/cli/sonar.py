@@ -14,6 +14,7 @@ from bulletnav.cli.common import (
     emit_json,
     int_in,
     positive_float,
+    writable_path,
 )
 from bulletnav.cli.outputs import output_dir, planned_dir
 from bulletnav.core.sonar.model import MAX_MULTIPATH
@@ -49,6 +50,9 @@ def register(sub) -> None:
 
 
 def _out_dir(text: str) -> Path:
+    """The --out folder, made now (one level: its parent must exist)."""
+    if not (Path(text).exists() or Path(text).is_symlink()):
+        writable_path(text, "--out")
     return output_dir(str(planned_dir(text, "--out")), "--out")
 
 

@@ -62,7 +62,9 @@ def register(sub) -> None:
 def _surfaces(args) -> int:
 
     from bulletnav.plots.surfaces import render_rates, render_sweeps
-    check_journal(planned_dir(args.out, "--out") / "results.jsonl", "--out")
+    fmt = args.plot_format
+    names = ("surfaces.json", "surfaces.md", f"surfaces-rates.{fmt}", f"surfaces-sweeps.{fmt}")
+    check_journal(planned_dir(args.out, "--out", files=names) / "results.jsonl", "--out")
     base = replace(BASE, navigator=args.navigator, dynamics=args.dynamics, seed=args.seed)
     with scheduler_from(args) as scheduler:  # connected before the folder is made
         out = output_dir(args.out, "--out")
@@ -71,7 +73,6 @@ def _surfaces(args) -> int:
     text = markdown(doc)
     atomic_write_text(out / "surfaces.json", dumps_json(doc))
     atomic_write_text(out / "surfaces.md", "# Surfaces study\n\n" + text)
-    fmt = args.plot_format
     atomic_write_bytes(out / f"surfaces-rates.{fmt}", render_rates(doc["conditions"], fmt=fmt))
     atomic_write_bytes(out / f"surfaces-sweeps.{fmt}", render_sweeps(doc["conditions"], fmt=fmt))
     print(text + f"\nwritten: {out}/surfaces.json, surfaces.md, surfaces-rates.{fmt}, surfaces-sweeps.{fmt}",

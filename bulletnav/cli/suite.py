@@ -69,7 +69,7 @@ def _families(text: str) -> tuple[str, ...]:
 
 
 def make_command(args) -> int:
-    planned_dir(args.out, "--out")  # before the suite is made
+    planned_dir(args.out, "--out", files=("suite.csv",))  # before the suite is made
     entries = make_suite(args.seed, worlds=args.worlds, tasks=args.tasks, families=args.families)
     texts = {f"{e.world.name}.toml": dump_world(e.world) for e in entries}
     csv = suite_csv(entries, {e.world.name: f"{e.world.name}.toml" for e in entries})

@@ -98,6 +98,27 @@ def test_a_device_fifo_or_folder_target_is_refused_before_any_work(tmp_path, wor
     assert _mode(target) == before and time.monotonic() - start < 20  # refused, not run
 
 
+FOLDER_COMMANDS = {  # a command writing fixed names into its --out / --plots / --curves folder
+    "lab.json": ["lab", "--no-progress", "--out"],
+    "suite.csv": ["suite", "make", "--seed", "1", "--worlds", "1", "--out"],
+    "surfaces.json": ["study", "surfaces", "--quick", "--no-progress", "--out"],
+    "table2.png": ["paper", "--table", "2", "--quick", "--no-progress", "--plots"],
+    "curves.png": ["paper", "--curves"],
+}
+
+
+@pytest.mark.parametrize("name", sorted(FOLDER_COMMANDS))
+def test_a_fifo_among_an_output_folders_fixed_names_is_refused_before_work(tmp_path, capfd, name):
+    folder = tmp_path / "out"
+    folder.mkdir()
+    os.mkfifo(folder / name)
+    start = time.monotonic()
+    assert cli([*FOLDER_COMMANDS[name], folder]) == 2
+    line = one_error_line(capfd.readouterr().err)
+    assert str(folder / name) in line and "is a FIFO" in line, line
+    assert sorted(p.name for p in folder.iterdir()) == [name] and time.monotonic() - start < 20
+
+
 @pytest.mark.parametrize("command", ["world random", "world show", "data", "run --record"])
 def test_a_full_disk_is_one_line_and_leaves_nothing(full_disk, world, capfd, command):
     out = full_disk / f"out{SUFFIX[command]}"
