@@ -13,8 +13,10 @@ example database written). Failures are collected, not shrunk: the first one fai
 test with its command line.
 """
 import json
+import os
 import re
 import signal
+import stat
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -456,6 +458,83 @@ def test_hostile_numeric_options(dataset, tmp_path_factory, capfd, world):
 
 
 _NEEDS = {"train": {"--epochs"}, "robot": {"--distance"}, "run": set(), "data": set()}
+
+
+# ---- output paths (issue 25) --------------------------------------------------------------
+
+OUTPUT_KINDS = ("device", "fifo", "link-to-device", "folder", "dangling-link", "regular", "long",
+                "missing-parent", "file-parent", "odd-name")
+OUTPUT_COMMANDS = {  # command -> (argv writing `out`, suffix, the magic bytes of a whole output)
+    "world random": (lambda world, out: ["world", "random", "--seed", "2", "--out", out], ".toml", b"name = "),
+    "world show": (lambda world, out: ["world", "show", world, "--out", out], ".png", b"\x89PNG"),
+    "run --record": (lambda world, out: ["run", world, *POINT_TEACHER, "--max-steps", "20",
+                                         "--record", out], ".rrd", b"RRF2"),
+}
+ODD_NAMES = ["-x", " x", "x\ny", "é-ü", "x y", "..x", "#x", "x" * 200]
+
+
+@st.composite
+def output_path(draw, folder: Path, suffix: str) -> Path:
+    """An output path of one hostile kind, made in `folder` (devices, FIFOs, links, ...)."""
+    kind = draw(st.sampled_from(OUTPUT_KINDS))
+    path = folder / f"out{suffix}"
+    if kind in ("device", "link-to-device"):
+        if kind == "device":
+            os.mknod(path, stat.S_IFCHR | 0o666, os.stat("/dev/null").st_rdev)
+        else:
+            path.symlink_to("/dev/null")
+    elif kind == "fifo":
+        os.mkfifo(path)
+    elif kind == "folder":
+        path.mkdir()
+    elif kind == "dangling-link":
+        path.symlink_to(folder / "nowhere" / "x")
+    elif kind == "regular":
+        path.write_bytes(b"old")
+    elif kind == "long":
+        path = folder / ("a" * (draw(st.integers(240, 260)) - len(suffix)) + suffix)
+    elif kind == "missing-parent":
+        path = folder / "no" / f"out{suffix}"
+    elif kind == "file-parent":
+        (folder / "f").write_text("a file")
+        path = folder / "f" / f"out{suffix}"
+    else:
+        path = folder / (draw(st.sampled_from(ODD_NAMES)) + suffix)
+    return path
+
+
+def _kinds(path: Path) -> tuple[int | None, int | None]:
+    """The file type of `path` itself and of what it leads to (None: absent)."""
+    own = stat.S_IFMT(os.lstat(path).st_mode) if os.path.lexists(path) else None
+    return own, stat.S_IFMT(os.stat(path).st_mode) if os.path.exists(path) else None
+
+
+def _output_leftover(o: Outcome, path: Path, before: tuple, magic: bytes) -> list[str]:
+    """A special file (or a link to one) untouched; exit 0: a whole regular file; exit 2:
+    a regular file as it was."""
+    if before[1] is not None and not stat.S_ISREG(before[1]) and _kinds(path) != before:
+        return [f"{path.name}: a special file replaced"]
+    if o.code == 0 and not (path.is_file() and path.read_bytes().startswith(magic)):
+        return [f"{path.name}: not a whole output"]
+    if o.code == 2 and stat.S_ISREG(before[0] or 0) and path.read_bytes() != b"old":
+        return [f"{path.name}: changed though refused"]
+    return []
+
+
+def test_hostile_output_paths(tmp_path_factory, capfd, world):
+    outcomes = []
+
+    @SETTINGS
+    @given(data=st.data(), command=st.sampled_from(sorted(OUTPUT_COMMANDS)))
+    def example(data, command):
+        argv, suffix, magic = OUTPUT_COMMANDS[command]
+        folder = tmp_path_factory.mktemp("output")
+        path = data.draw(output_path(folder, suffix))
+        before = _kinds(path)
+        o = attempt(argv(world, path), capfd)
+        outcomes.append(_with_leftover(o, temp_files(folder) + _output_leftover(o, path, before, magic)))
+    example()
+    verdict("output path", outcomes)
 
 
 def test_suite_inputs_are_valid_before_mutation(journal_text, dataset, capfd, world, tmp_path):
