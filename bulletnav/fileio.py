@@ -127,7 +127,7 @@ def check_output_file(path: str | Path, size: int = 1) -> Path:
         fd, tmp = _make_temp(folder)
         os.close(fd)
         os.unlink(tmp)
-        if size and _free_bytes(folder) < size:
+        if size and free_bytes(folder) < size:
             raise OSError(errno.ENOSPC, "no space")
     except OSError as err:
         raise output_error(err, p) from None
@@ -176,7 +176,8 @@ def _check_name(p: Path, folder: Path) -> None:
         raise OutputFileError(errno.ENAMETOOLONG, f"file name too long (over {limit} bytes)", str(p))
 
 
-def _free_bytes(folder: Path) -> int:
+def free_bytes(folder: str | Path) -> int:
+    """Bytes an unprivileged writer may still use on `folder`'s file system."""
     st = os.statvfs(folder)
     return st.f_bavail * st.f_frsize
 

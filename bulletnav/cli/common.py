@@ -219,9 +219,10 @@ def add_plot_format(parser: argparse.ArgumentParser) -> None:
                         help="file format of the figures (default png)")
 
 
-def results_path(path: str | Path, option: str) -> Path:
-    """A results journal to write: its folder writable, and a file there already a journal."""
-    p = writable_path(path, option)
+def results_path(path: str | Path, option: str, size: int = 1) -> Path:
+    """A results journal to write: its folder writable with `size` bytes free, and a file
+    there already a journal."""
+    p = writable_path(path, option, size)
     check_journal(p, option)
     return p
 

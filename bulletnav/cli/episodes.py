@@ -32,7 +32,7 @@ from bulletnav.cli.common import (
     worker_count,
 )
 from bulletnav.cli.eval_suite import load_suite, suite_document
-from bulletnav.cli.outputs import check_recording_room, output_dir, planned_dir, writable_path
+from bulletnav.cli.outputs import RUN_BYTES, output_dir, planned_dir, recording_room, writable_path
 from bulletnav.core.params import CONTEXT_STEP, CONTROL_DT, REACTIVE_STEP, TRICYCLE_SPEED
 from bulletnav.core.robot.kinematics import TricycleParams
 from bulletnav.core.sonar.model import MAX_MULTIPATH
@@ -54,7 +54,7 @@ from bulletnav.runner.jobs import jobs_for
 from bulletnav.runner.journal import discard_journal
 from bulletnav.runner.options import DYNAMICS, NAVIGATORS, POSES, ROBOTS, SONARS, EpisodeOptions
 from bulletnav.studies.lab import DEFAULT_RECIPE, LAB_RECIPES, RESULTS_NAME, lab_options, run_lab
-from bulletnav.studies.paper import markdown_rows
+from bulletnav.studies.paper import markdown_rows, shipped_worlds
 
 WORLD_HELP = "a world file (.toml), or the name of a shipped world such as lab-1-scattered"
 # the privileged navigators, named so in the help: they see the true map, not only their sonar
@@ -278,8 +278,6 @@ def _run(args) -> int:
 def _campaign(args, worlds, opts, results, desc, scheduler=None, only=None):
     """The campaign's summary; `only`: the (world, task) pairs to run (default every task)."""
     record_dir = output_dir(args.record_dir, "--record-dir") if args.record_dir else None
-    if record_dir:
-        check_recording_room(record_dir, "--record-dir")
     jobs = [j for j in jobs_for(worlds, opts, record_dir) if only is None or (j.world.name, j.task) in only]
     runs = campaign.run_campaign(jobs, workers=args.workers, results=results,
                                  progress=not args.no_progress, desc=desc, scheduler=scheduler,
@@ -296,9 +294,10 @@ def _eval(args) -> int:
     worlds = load_worlds(args.worlds) if suite is None else suite[1]
     opts = options_from(args)
     check_model(opts)
-    results = results_path(args.results, "--results") if args.results else None
+    runs = len(suite[0]) if suite is not None else sum(len(w.tasks) for w in worlds)
+    results = results_path(args.results, "--results", runs * RUN_BYTES) if args.results else None
     if args.record_dir:
-        planned_dir(args.record_dir, "--record-dir")
+        planned_dir(args.record_dir, "--record-dir", room=recording_room(runs))
     with scheduler_from(args) as scheduler:  # connected before any folder is made
         _start_over(results, args.fresh)
         doc = _campaign(args, worlds, opts, results, "eval", scheduler,
@@ -314,10 +313,12 @@ def _eval(args) -> int:
 
 
 def _lab(args) -> int:
-    journal = planned_dir(args.out, "--out", files=("lab.json",), folders=("runs",)) / RESULTS_NAME
+    runs = sum(len(w.tasks) for w in shipped_worlds("lab"))
+    journal = planned_dir(args.out, "--out", files=("lab.json",), folders=("runs",),
+                          room=runs * RUN_BYTES) / RESULTS_NAME
     check_journal(journal, "--out")
     if args.record_dir:
-        planned_dir(args.record_dir, "--record-dir")
+        planned_dir(args.record_dir, "--record-dir", room=recording_room(runs))
     check_model_option(args.model, args.navigator)
     if args.model and args.recipe != DEFAULT_RECIPE:
         raise UserError(f"--recipe {args.recipe}: picks a shipped net; --model names another file")
@@ -336,8 +337,6 @@ def _lab(args) -> int:
         check_model(lab_options(args.model, args.seed, navigator=args.navigator))
     out = output_dir(args.out, "--out")  # only now that the input is checked
     record_dir = output_dir(args.record_dir, "--record-dir") if args.record_dir else None
-    if record_dir:
-        check_recording_room(record_dir, "--record-dir")
     _start_over(journal, args.fresh)
     doc, text = run_lab(out, model=args.model, seed=args.seed, workers=args.workers,
                         record_dir=record_dir, progress=not args.no_progress,

@@ -12,7 +12,14 @@ from collections.abc import Iterable
 from pathlib import Path
 
 from bulletnav.errors import UserError
-from bulletnav.fileio import OutputFileError, check_output_file, check_output_folder, output_error, plot_format
+from bulletnav.fileio import (
+    OutputFileError,
+    check_output_file,
+    check_output_folder,
+    free_bytes,
+    output_error,
+    plot_format,
+)
 
 
 def writable_path(path: str | Path, option: str, size: int = 1) -> Path:
@@ -40,6 +47,16 @@ def writable_folder(path: str | Path, option: str) -> Path:
     return p
 
 
+RUN_BYTES = 4096  # [bytes] room per run of a campaign: a run's row is about 0.9 KB (measured on
+# the lab), written in the journal, in the summary and, by lab, in runs/
+
+
+def recording_room(runs: int) -> int:
+    """Room for the recordings of `runs` episodes (record/io.py MIN_FREE_BYTES each)."""
+    from bulletnav.record.io import MIN_FREE_BYTES
+    return runs * MIN_FREE_BYTES
+
+
 _OPTIONS: dict[str, str] = {}  # output path or folder -> the option that named it
 
 
@@ -56,7 +73,8 @@ def output_failure(err: OSError) -> str:
         option = _OPTIONS.get(probe, "")
         probe = "" if os.path.dirname(probe) == probe else os.path.dirname(probe)
     reason = output_error(err, path).strerror
-    return f"{option + ' ' if option else 'cannot write '}{path}: {reason} (nothing written)"
+    whole = " (nothing written)" if isinstance(err, OutputFileError) else ""  # an atomic write's
+    return f"{option + ' ' if option else 'cannot write '}{path}: {reason}{whole}"
 
 
 def plot_path(path: str | Path, option: str) -> tuple[Path, str]:
@@ -69,18 +87,23 @@ def plot_path(path: str | Path, option: str) -> tuple[Path, str]:
         raise UserError(f"{option} {p}: {err}") from None
 
 
-def planned_dir(text: str, option: str, files: Iterable[str] = (), folders: Iterable[str] = ()) -> Path:
+def planned_dir(text: str, option: str, files: Iterable[str] = (), folders: Iterable[str] = (),
+                room: int = 0) -> Path:
     """An output folder that output_dir will make once the work starts: a UserError now
     if it could not be, or files could not be made in it (probed in its nearest existing
     folder), so that bad input leaves no empty folder behind. `files` and `folders`: the
     fixed names the command writes in it, each checked now if it already exists (a device
-    or a folder where a file goes is refused before the work, not after it)."""
+    or a folder where a file goes is refused before the work, not after it). `room`: the
+    bytes the command will write there at least (a full disk is refused now)."""
     p = probe = Path(text)
     while not (probe.exists() or probe.is_symlink()) and probe != probe.parent:
         probe = probe.parent
     if not probe.is_dir():
         raise UserError(f"{option} {text}: cannot create the folder ({probe} is not a folder)")
     writable_folder(probe, option)
+    if room and free_bytes(probe) < room:
+        raise UserError(f"{option} {text}: no space left on the device ({free_bytes(probe):,} bytes "
+                        f"free, the work writes at least {room:,})")
     if p.is_dir():
         _check_names(p, option, files, folders)
     return p
@@ -104,12 +127,3 @@ def output_dir(text: str, option: str) -> Path:
     except OSError as err:
         raise UserError(f"{option} {text}: cannot create the folder ({output_error(err, p).strerror})") from None
     return writable_folder(p, option)
-
-
-def check_recording_room(folder: Path, option: str) -> None:
-    """Room for a recording in `folder` (record/io.py MIN_FREE_BYTES), checked before the
-    campaign runs: a full disk is one line now, not after every episode."""
-    from bulletnav.record.io import MIN_FREE_BYTES
-    writable_path(folder / "campaign.rrd", option, MIN_FREE_BYTES)
-
-
