@@ -24,7 +24,7 @@ from bulletnav.fileio import atomic_write_bytes, check_output_file
 
 APPLICATION_ID = "bulletnav"
 FLUSH_TIMEOUT = 120.0  # [s] encoding what was logged: seconds at most; past this rerun is stuck
-MIN_FREE_BYTES = 256 * 1024  # [bytes] the smallest recording (a one-step episode) is larger
+MIN_FREE_BYTES = 200_000  # [bytes] the smallest recording is larger (a one-step point episode: 244,677)
 
 
 def check_rrd_path(path: str | Path) -> Path:
