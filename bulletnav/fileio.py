@@ -3,10 +3,17 @@
 Input files (worlds, URDFs and their meshes, weights, datasets) go through
 read_input_bytes or check_input_file: a regular file of at most
 MAX_INPUT_BYTES, checked before a byte is read, so /dev/zero, a FIFO or a
-10 GB file is a one-line error, not a hang or a MemoryError. Atomic writes
-(temporary file in the same folder, then rename) so that nothing is ever
-half-written, and JSON without NaN/inf or numpy scalars, with sorted keys,
-so that the same inputs give the same bytes.
+10 GB file is a one-line error, not a hang or a MemoryError.
+
+Every output goes through atomic_write_bytes: only a regular file (or a new name)
+is written, via a temporary file with a short hidden name in the same folder,
+fsync, then rename, so nothing is ever half-written and a 255-byte name works;
+check_output_file / check_output_folder refuse, before any work, a device, FIFO
+or folder target, a name too long, a folder where no file can be made, a full
+disk. What the OS refuses is an OutputFileError naming the user's path.
+
+JSON without NaN/inf or numpy scalars, with sorted keys, so that the same inputs
+give the same bytes.
 """
 from __future__ import annotations
 

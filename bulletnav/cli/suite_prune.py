@@ -14,7 +14,7 @@ import json
 import sys
 from pathlib import Path
 
-from bulletnav.cli.common import add_json, atomic_write_text, emit_json
+from bulletnav.cli.common import add_json, atomic_write_text, emit_json, writable_path
 from bulletnav.core.world.suite_csv import read_suite
 from bulletnav.errors import UserError
 from bulletnav.fileio import read_input_bytes
@@ -35,6 +35,8 @@ def add_prune(ssub) -> None:
 def prune_command(args) -> int:
     folder, results = Path(args.dir), Path(args.results)
     read_suite(folder)  # a damaged suite.csv: one line naming file, line and column
+    for name in ("suite.csv", INFEASIBLE_NAME):  # rewritten in place: regular files, a folder they fit in
+        writable_path(folder / name, "DIR")
     runs = oracle_runs(results)
     try:
         pruned = prune_suite(_text(folder / "suite.csv"), _text(folder / INFEASIBLE_NAME, missing_ok=True), runs)

@@ -129,6 +129,17 @@ def test_a_full_disk_is_one_line_and_leaves_nothing(full_disk, world, capfd, com
     assert sorted(p.name for p in full_disk.iterdir()) == ["filler"]
 
 
+@pytest.mark.parametrize("argv, name", [(["eval", "W", *RUN, "--no-progress", "--results"], "r.jsonl"),
+                                        (["eval", "W", *RUN, "--no-progress", "--record-dir"], "rec"),
+                                        (["lab", "--no-progress", "--out"], "lab")])
+def test_a_campaign_on_a_full_disk_is_refused_before_its_first_run(full_disk, world, capfd, argv, name):
+    start = time.monotonic()
+    assert cli([world if a == "W" else a for a in argv] + [full_disk / name]) == 2
+    line = one_error_line(capfd.readouterr().err)
+    assert "no space left" in line and str(full_disk / name) in line, line
+    assert sorted(p.name for p in full_disk.iterdir()) == ["filler"] and time.monotonic() - start < 20
+
+
 def test_a_failed_write_keeps_the_old_file_whole(full_disk):
     old = full_disk / "kept.txt"
     (full_disk / "filler").unlink()
