@@ -19,6 +19,7 @@ from pathlib import Path
 from typing import Any
 
 from bulletnav.cli.outputs import (  # noqa: F401 (re-exported)
+    forget_outputs,
     output_dir,
     output_failure,
     planned_dir,
@@ -31,6 +32,7 @@ from bulletnav.cli.stdio import (  # noqa: F401 (re-exported)
     emit_json,
     sigterm_raises,
     stdout_failure,
+    stdout_named,
     stdout_to_stderr,
 )
 from bulletnav.core.params import POINT_RADIUS
@@ -68,8 +70,9 @@ def run_handler(args: argparse.Namespace) -> int:
     """Call args.func(args); UserError, or an output the OS refused -> one line on stderr
     and exit 2."""
     use_json = bool(getattr(args, "json", False))
+    forget_outputs()
     try:
-        with sigterm_raises(), (stdout_to_stderr() if use_json else contextlib.nullcontext()):
+        with sigterm_raises(), stdout_named(), (stdout_to_stderr() if use_json else contextlib.nullcontext()):
             return int(args.func(args) or 0)
     except UserError as err:
         return _fail(str(err))

@@ -60,6 +60,11 @@ def recording_room(runs: int) -> int:
 _OPTIONS: dict[str, str] = {}  # output path or folder -> the option that named it
 
 
+def forget_outputs() -> None:
+    """A new command: no option names any path yet (commands can run in one process)."""
+    _OPTIONS.clear()
+
+
 def _key(path: Path) -> str:
     return os.path.abspath(path)
 
@@ -67,8 +72,10 @@ def _key(path: Path) -> str:
 def output_failure(err: OSError) -> str:
     """One line for an output the OS refused: the option that named it (or its folder), the
     path, why, and that nothing was written."""
-    path = str(err.filename or "")
-    probe, option = _key(Path(path)) if path else "", ""
+    if not err.filename:  # a write that names no file (a library's)
+        return f"a write failed: {output_error(err, '').strerror}"
+    path = str(err.filename)
+    probe, option = _key(Path(path)), ""
     while probe and not option:
         option = _OPTIONS.get(probe, "")
         probe = "" if os.path.dirname(probe) == probe else os.path.dirname(probe)

@@ -16,7 +16,6 @@ the process with 143 if the clean-up has not ended it within TERM_GRACE seconds.
 from __future__ import annotations
 
 import contextlib
-import errno
 import os
 import signal
 import sys
@@ -53,6 +52,42 @@ def stdout_to_stderr() -> Iterator[None]:
         _Out.fd = None
 
 
+class _NamedStdout:
+    """sys.stdout whose refused writes (a full or closed stdout) are OutputFileErrors
+    naming stdout, as emit_json's are; everything else is the stream's."""
+
+    def __init__(self, stream) -> None:
+        self._stream = stream
+
+    def write(self, text: str) -> int:
+        try:
+            return self._stream.write(text)
+        except OSError as err:
+            _discard_stdout()
+            raise output_error(err, "stdout") from None
+
+    def flush(self) -> None:
+        try:
+            self._stream.flush()
+        except OSError as err:
+            _discard_stdout()
+            raise output_error(err, "stdout") from None
+
+    def __getattr__(self, name: str) -> Any:
+        return getattr(self._stream, name)
+
+
+@contextlib.contextmanager
+def stdout_named() -> Iterator[None]:
+    """While a command runs, a print to a stdout that refuses it names stdout."""
+    saved = sys.stdout
+    sys.stdout = _NamedStdout(saved)
+    try:
+        yield
+    finally:
+        sys.stdout = saved
+
+
 def emit_json(doc: Any) -> None:
     """Write one JSON document (sorted keys: same input, same bytes); a stdout that refuses
     it (full, closed) is an OutputFileError naming stdout."""
@@ -82,7 +117,7 @@ def _discard_stdout() -> None:
 def stdout_failure(err: OSError, use_json: bool) -> str:
     """The one line for a refused write to stdout (emit_json's, or a print's), or "" if
     `err` is about another file; what stdout still buffers is dropped."""
-    if not (err.filename == "stdout" or err.filename is None and err.errno in (errno.ENOSPC, errno.EPIPE)):
+    if err.filename != "stdout":
         return ""
     _discard_stdout()
     what = "--json: cannot write the JSON document to stdout" if use_json else "cannot write to stdout"
