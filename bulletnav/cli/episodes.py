@@ -12,7 +12,6 @@ worlds/lab-a.toml).
 from __future__ import annotations
 
 import argparse
-import os
 import sys
 from pathlib import Path
 
@@ -31,9 +30,9 @@ from bulletnav.cli.common import (
     results_path,
     scheduler_from,
     worker_count,
-    writable_path,
 )
 from bulletnav.cli.eval_suite import load_suite, suite_document
+from bulletnav.cli.outputs import RUN_BYTES, output_dir, planned_dir, recording_room, writable_path
 from bulletnav.core.params import CONTEXT_STEP, CONTROL_DT, REACTIVE_STEP, TRICYCLE_SPEED
 from bulletnav.core.robot.kinematics import TricycleParams
 from bulletnav.core.sonar.model import MAX_MULTIPATH
@@ -55,7 +54,7 @@ from bulletnav.runner.jobs import jobs_for
 from bulletnav.runner.journal import discard_journal
 from bulletnav.runner.options import DYNAMICS, NAVIGATORS, POSES, ROBOTS, SONARS, EpisodeOptions
 from bulletnav.studies.lab import DEFAULT_RECIPE, LAB_RECIPES, RESULTS_NAME, lab_options, run_lab
-from bulletnav.studies.paper import markdown_rows
+from bulletnav.studies.paper import markdown_rows, shipped_worlds
 
 WORLD_HELP = "a world file (.toml), or the name of a shipped world such as lab-1-scattered"
 # the privileged navigators, named so in the help: they see the true map, not only their sonar
@@ -242,31 +241,6 @@ def check_model(opts) -> None:
         build_navigator(opts)
 
 
-def planned_dir(text: str, option: str) -> Path:
-    """An output folder that output_dir will make once the work starts: a UserError now
-    if it could not be, so that bad input leaves no empty folder behind."""
-    p = probe = Path(text)
-    while not probe.exists() and probe != probe.parent:
-        probe = probe.parent
-    if not probe.is_dir():
-        raise UserError(f"{option} {text}: cannot create the folder ({probe} is not a folder)")
-    if not os.access(probe, os.W_OK | os.X_OK):
-        raise UserError(f"{option} {text}: folder {probe} is not writable")
-    return p
-
-
-def output_dir(text: str, option: str) -> Path:
-    """Create an output folder; UserError when it cannot be."""
-    p = Path(text)
-    try:
-        p.mkdir(parents=True, exist_ok=True)
-    except OSError as err:
-        raise UserError(f"{option} {text}: cannot create the folder ({err.strerror})") from None
-    if not os.access(p, os.W_OK):
-        raise UserError(f"{option} {text}: folder is not writable")
-    return p
-
-
 def _say(text: str, use_json: bool) -> None:
     """Human text: stdout normally, stderr under --json (stdout is the JSON's)."""
     print(text, file=sys.stderr if use_json else sys.stdout, flush=True)
@@ -283,7 +257,8 @@ def _run(args) -> int:
     recorder = None
     if args.record:
         from bulletnav.record.episode import EpisodeRecorder
-        path = writable_path(args.record, "--record")
+        from bulletnav.record.io import MIN_FREE_BYTES
+        path = writable_path(args.record, "--record", MIN_FREE_BYTES)
         try:
             recorder = EpisodeRecorder(path, world, opts.robot, args.task, opts.seed,
                                        urdf=opts.urdf or None)
@@ -319,9 +294,10 @@ def _eval(args) -> int:
     worlds = load_worlds(args.worlds) if suite is None else suite[1]
     opts = options_from(args)
     check_model(opts)
-    results = results_path(args.results, "--results") if args.results else None
+    runs = len(suite[0]) if suite is not None else sum(len(w.tasks) for w in worlds)
+    results = results_path(args.results, "--results", runs * RUN_BYTES) if args.results else None
     if args.record_dir:
-        planned_dir(args.record_dir, "--record-dir")
+        planned_dir(args.record_dir, "--record-dir", room=recording_room(runs))
     with scheduler_from(args) as scheduler:  # connected before any folder is made
         _start_over(results, args.fresh)
         doc = _campaign(args, worlds, opts, results, "eval", scheduler,
@@ -337,10 +313,12 @@ def _eval(args) -> int:
 
 
 def _lab(args) -> int:
-    journal = planned_dir(args.out, "--out") / RESULTS_NAME
+    runs = sum(len(w.tasks) for w in shipped_worlds("lab"))
+    journal = planned_dir(args.out, "--out", files=("lab.json",), folders=("runs",),
+                          room=runs * RUN_BYTES) / RESULTS_NAME
     check_journal(journal, "--out")
     if args.record_dir:
-        planned_dir(args.record_dir, "--record-dir")
+        planned_dir(args.record_dir, "--record-dir", room=recording_room(runs))
     check_model_option(args.model, args.navigator)
     if args.model and args.recipe != DEFAULT_RECIPE:
         raise UserError(f"--recipe {args.recipe}: picks a shipped net; --model names another file")

@@ -31,7 +31,7 @@ from bulletnav.cli.common import (
     worker_count,
     writable_path,
 )
-from bulletnav.cli.episodes import output_dir, planned_dir
+from bulletnav.cli.outputs import output_dir, planned_dir
 from bulletnav.errors import UserError
 from bulletnav.fileio import atomic_write_bytes, atomic_write_text, read_input_bytes
 from bulletnav.studies.curves import markdown as curve_markdown
@@ -76,11 +76,12 @@ def register(sub) -> None:
 def _paper(args) -> int:
     wanted = sorted(set(args.table or ([] if args.curves else TABLES)))
     results = results_path(args.results, "--results") if args.results else None
-    curves_dir = planned_dir(args.curves, "--curves") if args.curves else None
+    curves_dir = (planned_dir(args.curves, "--curves", files=("curves.csv", "curves.json", "curves.png"))
+                  if args.curves else None)
     if curves_dir is not None:
         check_journal(curves_dir / "runs.jsonl", "--curves")
     if args.plots:
-        planned_dir(args.plots, "--plots")
+        planned_dir(args.plots, "--plots", files=[f"table{n}.{args.plot_format}" for n in wanted])
     document = _document(args.markdown) if args.markdown else None
     tables = {}
     with scheduler_from(args) as scheduler:  # connected before anything runs

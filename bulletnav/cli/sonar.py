@@ -17,6 +17,7 @@ from bulletnav.cli.common import (
     positive_float,
     writable_path,
 )
+from bulletnav.cli.outputs import output_dir, planned_dir
 from bulletnav.core.sonar.model import MAX_MULTIPATH
 from bulletnav.errors import UserError
 from bulletnav.studies.sonar_report import run_study
@@ -47,15 +48,10 @@ def register(sub) -> None:
 
 
 def _out_dir(text: str) -> Path:
-    out = Path(text)
-    if out.exists() and not out.is_dir():
-        raise UserError(f"--out {out}: exists and is not a folder")
-    if not out.exists():
-        writable_path(out, "--out")
-        out.mkdir()
-    elif not writable_path(out / "x", "--out"):
-        raise UserError(f"--out {out}: not writable")
-    return out
+    """The --out folder, made now (one level: its parent must exist)."""
+    if not (Path(text).exists() or Path(text).is_symlink()):
+        writable_path(text, "--out")
+    return output_dir(str(planned_dir(text, "--out")), "--out")
 
 
 def _check_steps(args) -> None:

@@ -35,12 +35,14 @@ def splice(document: str, tables: dict[str, str], where: str = "document") -> st
     """`document` with each table's block replaced (or appended when it has none)."""
     for number, markdown in sorted(tables.items()):
         pattern = re.compile(re.escape(begin_marker(number)) + r"\n.*?" + re.escape(end_marker(number)), re.S)
-        found = len(pattern.findall(document))
+        matches = list(pattern.finditer(document))
+        found = len(matches)
         if found > 1:
             raise UserError(f"{where}: table {number} has {found} marked blocks; expected at most one")
         new = block(number, markdown)
         if found:
-            document = pattern.sub(lambda _m, new=new: new, document)
+            start, stop = matches[0].span()
+            document = document[:start] + new + document[stop:]
         else:
             document = (document.rstrip("\n") + "\n\n" if document.strip() else "") + new + "\n"
     return document
