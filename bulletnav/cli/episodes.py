@@ -34,6 +34,7 @@ from bulletnav.cli.common import (
     writable_path,
 )
 from bulletnav.cli.eval_suite import load_suite, suite_document
+from bulletnav.core.mapping.grid import check_map_budget as check_map_budget_of
 from bulletnav.core.params import CONTEXT_STEP, CONTROL_DT, REACTIVE_STEP, TRICYCLE_SPEED
 from bulletnav.core.robot.kinematics import TricycleParams
 from bulletnav.core.sonar.model import MAX_MULTIPATH
@@ -235,6 +236,19 @@ def check_model_option(model: str, navigator: str) -> None:
         raise UserError(f"--model {model}: no such file")
 
 
+def check_map_budget(worlds, opts, task: int | None = None) -> None:
+    """A sonar-map navigator's grid for every task (or `task`) within BUDGETS.map_cells:
+    one line before any run starts, not a MemoryError in each (core/mapping/grid.py)."""
+    config = getattr(build_navigator(opts), "map_config", None)
+    if config is None:
+        return
+    for world in worlds:
+        for i, t in enumerate(world.tasks):
+            if task is None or i == task:
+                check_map_budget_of(config, t.start[:2], t.goal,
+                                    f"{world.source or world.name}: task {i}: --navigator {opts.navigator}: ")
+
+
 def check_model(opts) -> None:
     """Load --model once here: bad weights are one line and exit 2 before a campaign starts,
     not an error row in each of its runs."""
@@ -280,6 +294,7 @@ def _run(args) -> int:
     check_model(opts)  # bad weights: one line, before PyBullet starts and prints its banner
     if args.task >= len(world.tasks):
         raise UserError(f"--task {args.task}: {world.name} has tasks 0..{len(world.tasks) - 1}")
+    check_map_budget([world], opts, args.task)
     recorder = None
     if args.record:
         from bulletnav.record.episode import EpisodeRecorder
@@ -319,6 +334,7 @@ def _eval(args) -> int:
     worlds = load_worlds(args.worlds) if suite is None else suite[1]
     opts = options_from(args)
     check_model(opts)
+    check_map_budget(worlds, opts)
     results = results_path(args.results, "--results") if args.results else None
     if args.record_dir:
         planned_dir(args.record_dir, "--record-dir")

@@ -9,6 +9,7 @@ JSON: {"world", "navigator", "goal", "start", "spacing", "point_radius", "cells"
 """
 from __future__ import annotations
 
+import math
 import sys
 
 import numpy as np
@@ -24,6 +25,7 @@ from bulletnav.cli.common import (
     positive_float,
 )
 from bulletnav.cli.episodes import check_model, check_model_option, load_worlds
+from bulletnav.core.budgets import BUDGETS
 from bulletnav.core.geometry import Shapes2D, clearance
 from bulletnav.errors import UserError
 from bulletnav.navigators.registry import navigator_names
@@ -53,6 +55,14 @@ def register(sub) -> None:
     p.set_defaults(func=_flow)
 
 
+def flow_spacing(arena: tuple[float, float]) -> float:
+    """[m] the finest spacing (in cm) whose grid fits BUDGETS.flow_cells."""
+    spacing = math.ceil(100 * math.sqrt(arena[0] * arena[1] / BUDGETS.flow_cells.limit)) / 100
+    while math.ceil(arena[0] / spacing) * math.ceil(arena[1] / spacing) > BUDGETS.flow_cells.limit:
+        spacing += 0.01
+    return round(spacing, 2)
+
+
 def _inside(world, xy, option: str, radius: float) -> None:
 
     if not (0 <= xy[0] <= world.arena[0] and 0 <= xy[1] <= world.arena[1]):
@@ -72,8 +82,10 @@ def _flow(args) -> int:
     out, fmt = plot_path(args.out, "--out")
     if args.spacing > min(world.arena) / 2:
         raise UserError(f"--spacing {args.spacing:g}: wider than half the arena")
-    if world.arena[0] * world.arena[1] / args.spacing ** 2 > 40000:
-        raise UserError(f"--spacing {args.spacing:g}: over 40000 cells; use a wider spacing")
+    cells = math.ceil(world.arena[0] / args.spacing) * math.ceil(world.arena[1] / args.spacing)
+    BUDGETS.flow_cells.check(f"--spacing {args.spacing:g}: arena {world.arena[0]:g} x {world.arena[1]:g} m "
+                             f"at {args.spacing:g} m cells is", cells,
+                             f"use a wider --spacing (at least {flow_spacing(world.arena):g} m here)")
     from bulletnav.plots.flow import render_flow
     flow = compute_flow(world, tuple(args.goal), args.navigator, spacing=args.spacing,
                         start=args.start, model=args.model or None, point_radius=args.point_radius)

@@ -28,6 +28,7 @@ import numpy.typing as npt
 from bulletnav.core import representation as rep
 from bulletnav.core.geometry import wrap_angle
 from bulletnav.core.interfaces import Observation, PointCommand, TricycleCommand
+from bulletnav.core.mapping.grid import GridConfig
 from bulletnav.core.params import CONTEXT_STEP, MAX_RANGE, REACTIVE_STEP, TRICYCLE_SPEED
 from bulletnav.core.robot.kinematics import TricycleParams
 from bulletnav.core.world.model import Task
@@ -148,6 +149,11 @@ class TricycleNetNavigator(ContextNetNavigator):
         self.speed = speed
         self.memory = (SonarMemory(TricycleParams.from_urdf(urdf), sonar)
                        if self.net.spec.kind == "tricycle-map" else None)
+
+    @property
+    def map_config(self) -> GridConfig | None:
+        """A map net's sonar-map grid (the CLI checks its size against BUDGETS.map_cells first)."""
+        return self.memory.grid_config if self.memory is not None else None
 
     def reset(self, task: Task) -> None:
         super().reset(task)

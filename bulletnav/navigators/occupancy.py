@@ -79,6 +79,11 @@ class OccupancyGridNavigator(ClassicalNavigator):
         self.replan_every, self.lookahead = int(replan_every), float(lookahead)
         self.reset(None)
 
+    @property
+    def map_config(self) -> GridConfig:
+        """The sonar map's grid (the CLI checks its size against BUDGETS.map_cells first)."""
+        return self.grid_config
+
     def reset(self, task: Task | None) -> None:
         super().reset(task)
         self.grid: OccupancyGrid | None = None

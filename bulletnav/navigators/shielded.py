@@ -67,6 +67,11 @@ class ShieldedNavigator:
         self.speed = float(speed)
         self.reset(None)
 
+    @property
+    def map_config(self) -> GridConfig:
+        """The sonar map's grid (the CLI checks its size against BUDGETS.map_cells first)."""
+        return self.grid_config
+
     def reset(self, task: Task | None) -> None:
         if task is not None:
             self.net.reset(task)

@@ -1,6 +1,8 @@
 """Lines of motion (Fig. 6) drawn over the world: a quiver of unit directions,
 trap cells shaded red, facing cells that the navigator's memory resolves in
-amber (studies/flow.py defines both), start and goal marked.
+amber (studies/flow.py defines both), start and goal marked. One inch per metre
+up to MAX_DRAWING_INCHES, then scaled down as `world show` draws (a 100 m arena
+gave an 11264 x 11088 picture of 674 MB before).
 
 render_flow(world, flow, navigator, fmt) -> the bytes of a PNG, SVG or PDF file.
 The legend names only what the picture shows: a reactive net has no memory,
@@ -16,7 +18,7 @@ from matplotlib.patches import Circle, Patch, Polygon, Rectangle
 
 from bulletnav.core.world.model import World
 from bulletnav.plots.save import figure_bytes
-from bulletnav.plots.world import SURFACE_COLOUR, SURFACE_EDGE
+from bulletnav.plots.world import SURFACE_COLOUR, SURFACE_EDGE, drawing_unit
 
 TRAP_COLOUR, FACING_COLOUR = "#e8413c", "#f2b134"
 
@@ -67,7 +69,8 @@ def flow_figure(world: World, flow, navigator: str = "", dpi: int = 110):
     spacing = float(flow.xs[1] - flow.xs[0]) if len(flow.xs) > 1 else 1.0
     gx, gy = np.meshgrid(flow.xs, flow.ys)
     ok = np.isfinite(flow.direction)
-    fig, ax = plt.subplots(figsize=(2.4 + world.arena[0], 0.8 + world.arena[1]), dpi=dpi)
+    unit = drawing_unit(world.arena)  # [m per inch], as `world show` draws
+    fig, ax = plt.subplots(figsize=(2.4 + world.arena[0] / unit, 0.8 + world.arena[1] / unit), dpi=dpi)
     try:
         ax.add_patch(Rectangle((0, 0), *world.arena, fill=False, ls="--", lw=1.0, ec="black"))
         _cells(ax, flow, flow.facing & ~flow.trap, spacing, FACING_COLOUR)

@@ -92,10 +92,16 @@ def _title(world: World) -> str:
             f"{len(world.tasks)} tasks")
 
 
+def drawing_unit(arena: tuple[float, float]) -> float:
+    """[m per inch] of a top-down drawing: 1 up to MAX_DRAWING_INCHES, then the arena's longest side
+    fills that many inches."""
+    return max(1.0, max(arena) / MAX_DRAWING_INCHES)
+
+
 def render_world(world: World, dpi: int = 110, fmt: str = "png") -> bytes:
     """The world drawn, as the bytes of a `fmt` file (png, svg, pdf)."""
     ax_x, ax_y = world.arena
-    unit = max(1.0, max(ax_x, ax_y) / MAX_DRAWING_INCHES)  # [m per inch]
+    unit = drawing_unit(world.arena)
     fig, ax = plt.subplots(figsize=(2.0 + ax_x / unit, 0.6 + ax_y / unit), dpi=dpi)
     try:
         ax.add_patch(Rectangle((0, 0), ax_x, ax_y, fill=False, ls="--", lw=1.2, ec="black", zorder=1))

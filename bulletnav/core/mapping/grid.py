@@ -18,6 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from bulletnav.core.arrays import FloatArray, IntArray
+from bulletnav.core.budgets import BUDGETS
 
 
 @dataclass(frozen=True)
@@ -48,6 +49,23 @@ class GridConfig:
                              f"{self.l_min}, {self.l_max}, {self.occupied}")
 
 
+def covering_box(config: GridConfig, a: tuple[float, float], b: tuple[float, float],
+                 ) -> tuple[FloatArray, tuple[int, int]]:
+    """(corner [m], shape) of the grid over the box of a and b [m] widened by config.margin."""
+    lo = np.minimum(a, b) - config.margin
+    shape = np.ceil((np.maximum(a, b) + config.margin - lo) / config.cell).astype(int)
+    return lo, (int(shape[0]), int(shape[1]))
+
+
+def check_map_budget(config: GridConfig, a: tuple[float, float], b: tuple[float, float], what: str = "") -> None:
+    """UserError (prefixed by `what`) when the grid covering a and b is over BUDGETS.map_cells."""
+    nx, ny = covering_box(config, a, b)[1]
+    side = math.sqrt(BUDGETS.map_cells.limit) * config.cell - 2 * config.margin
+    BUDGETS.map_cells.check(f"{what}the sonar map over start {a[0]:g} {a[1]:g} and goal {b[0]:g} {b[1]:g} "
+                            f"(plus {config.margin:g} m round) at {config.cell:g} m cells is", nx * ny,
+                            f"use a nearer goal (start and goal at most about {side:.0f} m apart each way)")
+
+
 class OccupancyGrid:
     """A log-odds grid of shape (nx, ny) with its corner at `origin` [m] (module docstring)."""
 
@@ -60,11 +78,11 @@ class OccupancyGrid:
 
     @classmethod
     def covering(cls, config: GridConfig, a: tuple[float, float], b: tuple[float, float]) -> OccupancyGrid:
-        """A grid over the box of points a and b [m] widened by config.margin."""
-        lo = np.minimum(a, b) - config.margin
-        hi = np.maximum(a, b) + config.margin
-        shape = np.ceil((hi - lo) / config.cell).astype(int)
-        return cls(config, (float(lo[0]), float(lo[1])), (int(shape[0]), int(shape[1])))
+        """A grid over the box of points a and b [m] widened by config.margin
+        (UserError over BUDGETS.map_cells: check_map_budget says so before a run starts)."""
+        lo, shape = covering_box(config, a, b)
+        check_map_budget(config, a, b)
+        return cls(config, (float(lo[0]), float(lo[1])), shape)
 
     @property
     def shape(self) -> tuple[int, int]:

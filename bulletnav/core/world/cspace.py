@@ -32,6 +32,7 @@ from bulletnav.core.robot.kinematics import TricycleParams
 from bulletnav.core.world.model import World
 
 CELL_SIZE = 0.04  # [m] default C-space cell: a 0.8 m gap leaves the tricycle's disc 0.1 m = 2-3 cells
+CHUNK_PAIRS = 1_000_000  # (cell, shape part) pairs per clearance call: bounds its temporaries (~50 MB)
 Cell = tuple[int, int]
 
 
@@ -69,14 +70,31 @@ class CSpace:
         return (np.asarray(cells, float).reshape(-1, 2) + 0.5) * self.cell
 
 
+def grid_shape(arena: tuple[float, float], cell: float) -> tuple[int, int]:
+    """(nx, ny) cells of side `cell` [m] over an arena [m]."""
+    return max(1, round(arena[0] / cell)), max(1, round(arena[1] / cell))
+
+
+def shape_parts(world: World) -> int:
+    """Boxes (walls too), cylinders and mesh outline edges: the parts each cell's clearance meets."""
+    outline = sum(len(loop) for m in world.meshes for loop in m.outline)
+    return max(1, len(world.all_boxes()) + len(world.cylinders) + outline)
+
+
 def cspace_grid(world: World, radius: float, cell: float = CELL_SIZE) -> CSpace:
-    """Rasterise a world's shapes into the C-space of a disc of `radius` [m]."""
-    nx, ny = max(1, round(world.arena[0] / cell)), max(1, round(world.arena[1] / cell))
-    gx, gy = np.meshgrid((np.arange(nx) + 0.5) * cell, (np.arange(ny) + 0.5) * cell, indexing="ij")
-    pts = np.column_stack([gx.ravel(), gy.ravel()])
-    edge = np.minimum.reduce([pts[:, 0], pts[:, 1], world.arena[0] - pts[:, 0], world.arena[1] - pts[:, 1]])
-    near = np.minimum(clearance(Shapes2D.from_world(world), pts), edge).reshape(nx, ny)
-    return CSpace(free=near > radius, cell=cell, radius=radius, clearance=near)
+    """Rasterise a world's shapes into the C-space of a disc of `radius` [m]
+    (the clearance a chunk of cells at a time: CHUNK_PAIRS bounds its memory)."""
+    nx, ny = grid_shape(world.arena, cell)
+    shapes = Shapes2D.from_world(world)
+    chunk = max(1, CHUNK_PAIRS // shape_parts(world))
+    near = np.empty(nx * ny)
+    for k0 in range(0, nx * ny, chunk):
+        k = np.arange(k0, min(nx * ny, k0 + chunk))
+        pts = np.column_stack([(k // ny + 0.5) * cell, (k % ny + 0.5) * cell])
+        edge = np.minimum.reduce([pts[:, 0], pts[:, 1], world.arena[0] - pts[:, 0], world.arena[1] - pts[:, 1]])
+        near[k0:k0 + len(k)] = np.minimum(clearance(shapes, pts), edge)
+    grid = near.reshape(nx, ny)
+    return CSpace(free=grid > radius, cell=cell, radius=radius, clearance=grid)
 
 
 @dataclass(frozen=True)

@@ -28,7 +28,7 @@ from bulletnav.core.geometry import (
     distance_to_polygons,
 )
 from bulletnav.core.world import fields as rules
-from bulletnav.core.world.meshes import read_mesh_entry
+from bulletnav.core.world.meshes import read_mesh_entry, triangles_problem
 from bulletnav.core.world.model import ROBOT_CLEARANCE, Box, Cylinder, Mesh, Task, World
 from bulletnav.errors import UserError
 from bulletnav.fileio import read_input_bytes
@@ -140,6 +140,8 @@ def _check_document(doc: dict[str, Any], source: str, folder: Path) -> tuple[lis
     _check_counts(rep, doc)
     too_many = isinstance(doc.get("mesh"), list) and len(doc["mesh"]) > rules.MAX_MESHES
     meshes = [] if too_many else _objects(rep, doc, "mesh", functools.partial(read_mesh_entry, folder=folder))
+    if (triangles := triangles_problem(meshes)) is not None:
+        rep.add("mesh", triangles)
     if arena is not None:
         _check_heights(rep, arena, boxes, cylinders, meshes)
         _check_placement(rep, arena, bool(walls), boxes, cylinders, tasks, meshes)

@@ -27,6 +27,7 @@ from typing import Any
 import numpy as np
 
 from bulletnav.core.arrays import FloatArray, IntArray
+from bulletnav.core.budgets import BUDGETS
 from bulletnav.core.robot.kinematics import TricycleParams
 from bulletnav.core.world import fields as rules
 from bulletnav.core.world.model import Mesh
@@ -150,3 +151,11 @@ def _cut(vertices: FloatArray, faces: IntArray, z: float) -> tuple[FloatArray, .
             xy.flags.writeable = False
             loops.append(xy)
     return tuple(loops)
+
+
+def triangles_problem(meshes: list[tuple[int, Mesh]]) -> str | None:
+    """What is wrong with the triangles of a world's meshes taken together (BUDGETS.world_triangles:
+    each step's clearance and sonar work grows with them), or None."""
+    total = sum(len(m.faces) for _, m in meshes)
+    return BUDGETS.world_triangles.problem(f"its {len(meshes)} meshes hold", total,
+                                           "use fewer or coarser meshes")

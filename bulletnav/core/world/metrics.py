@@ -3,7 +3,10 @@
 Perille, Truong, Xiao and Stone, "Benchmarking Metric Ground Navigation"
 (SSRR 2020) rate a world by five metrics averaged over the cells of a
 shortest path through the C-space occupancy grid. Here, with the C-space of
-core/world/cspace.py (cells of h = 0.04 m) and the path sampled every h along
+core/world/cspace.py (cells of h = 0.04 m; on an arena of more than
+BUDGETS.metrics_cells such cells (or of more cell-shape pairs than
+BUDGETS.metrics_pairs) the finest coarser h up to MAX_METRICS_CELL that
+fits, and past that a one-line refusal) and the path sampled every h along
 the string-pulled shortest path from start to goal:
 
 - closest [m]: distance from each path point to the nearest C-space obstacle,
@@ -30,9 +33,21 @@ from dataclasses import asdict, dataclass
 import numpy as np
 
 from bulletnav.core.arrays import BoolArray, FloatArray, IntArray
-from bulletnav.core.world.cspace import CSpace, cspace_grid, grid_shortest_path
+from bulletnav.core.budgets import BUDGETS
+from bulletnav.core.world.cspace import (
+    CELL_SIZE,
+    CHUNK_PAIRS,
+    CSpace,
+    cspace_grid,
+    grid_shape,
+    grid_shortest_path,
+    shape_parts,
+)
 from bulletnav.core.world.model import Task, World
 
+# [m] the coarsest cell world metrics scales to on a large arena (a 0.8 m gap still leaves
+# the tricycle's disc one cell); beyond it the arena is over BUDGETS.metrics_cells
+MAX_METRICS_CELL = 0.1
 DISPERSION_RADIUS = 1.0  # [m] reach of the dispersion rays (BARN: 3 cells)
 # [0, 1] scores: closest, visibility, characteristic as 1 - value / scale;
 # dispersion as value / scale; tortuosity as (value - 1) / scale; each clipped
@@ -84,9 +99,28 @@ def task_metrics(space: CSpace, task: Task) -> TaskMetrics | None:
 
 
 def world_metrics(world: World, radius: float, cell: float | None = None) -> list[TaskMetrics | None]:
-    """Metrics of every task of a world for a disc robot of `radius` [m]."""
-    space = cspace_grid(world, radius) if cell is None else cspace_grid(world, radius, cell)
+    """Metrics of every task of a world for a disc robot of `radius` [m]
+    (default cell: metrics_cell of the world)."""
+    space = cspace_grid(world, radius, metrics_cell(world) if cell is None else cell)
     return [task_metrics(space, t) for t in world.tasks]
+
+
+def metrics_cell(world: World, source: str = "") -> float:
+    """[m] CELL_SIZE, or for a large arena (or many shapes) the finest cell (in mm) whose grid
+    fits BUDGETS.metrics_cells and BUDGETS.metrics_pairs; UserError (naming `source`) when
+    even MAX_METRICS_CELL does not."""
+    arena, parts = world.arena, shape_parts(world)
+    limit = min(BUDGETS.metrics_cells.limit, BUDGETS.metrics_pairs.limit // parts)
+    cell = max(CELL_SIZE, math.ceil(1e3 * math.sqrt(arena[0] * arena[1] / max(1, limit))) / 1e3)
+    while math.prod(grid_shape(arena, cell)) > limit:
+        cell += 0.001
+    if cell > MAX_METRICS_CELL:
+        cells = math.prod(grid_shape(arena, MAX_METRICS_CELL))
+        what = f"{source + ': ' if source else ''}arena {arena[0]:g} x {arena[1]:g} m at {MAX_METRICS_CELL:g} m cells"
+        BUDGETS.metrics_cells.check(f"{what} is", cells, "use a smaller arena")
+        BUDGETS.metrics_pairs.check(f"{what} times its {parts:,} shape parts (boxes, walls, cylinders, "
+                                    "mesh outline edges) is", cells * parts, "use a smaller arena or fewer objects")
+    return round(cell, 3)
 
 
 def _sample(poly: FloatArray, step: float) -> FloatArray:
@@ -110,9 +144,18 @@ def _directions(n: int) -> FloatArray:
 def _runs(free: BoolArray, cells: IntArray, dirs: FloatArray, reach: int | None = None) -> tuple[FloatArray, BoolArray]:
     """(N, D) free run from each cell's centre along each direction to the first
     occupied or outside cell's edge, in cells (dirs' step length counted), and
-    (N, D) whether an occupied cell (not the map's edge) ended it within reach."""
+    (N, D) whether an occupied cell (not the map's edge) ended it within reach.
+    A chunk of cells at a time: CHUNK_PAIRS bounds the (cells, D, steps) samples."""
+    steps = reach if reach is not None else sum(free.shape)
+    chunk = max(1, CHUNK_PAIRS // (len(dirs) * steps))
+    parts = [_runs_of(free, cells[k:k + chunk], dirs, steps) for k in range(0, len(cells), chunk)]
+    if not parts:
+        return np.zeros((0, len(dirs))), np.zeros((0, len(dirs)), bool)
+    return np.concatenate([r for r, _ in parts]), np.concatenate([h for _, h in parts])
+
+
+def _runs_of(free: BoolArray, cells: IntArray, dirs: FloatArray, steps: int) -> tuple[FloatArray, BoolArray]:
     nx, ny = free.shape
-    steps = reach if reach is not None else nx + ny
     k = np.arange(1, steps + 1)
     pts = cells[:, None, None, :] + 0.5 + k[None, None, :, None] * dirs[None, :, None, :]  # (N, D, K, 2)
     ij = np.floor(pts).astype(np.intp)
