@@ -50,16 +50,16 @@ class Budget:
 @dataclass(frozen=True)
 class Budgets:
     """The budgets, each defined once (docs/reliability.md "Resource budgets")."""
-    metrics_cells: Budget = Budget("world metrics", 4_000_000, "cells",
+    metrics_cells: Budget = Budget("a C-space grid", 4_000_000, "cells",
                                    "about 0.5 GB and 20 s at the edge")
-    metrics_pairs: Budget = Budget("world metrics", 500_000_000, "cell-shape pairs",
+    metrics_pairs: Budget = Budget("a C-space grid", 500_000_000, "cell-shape pairs",
                                    "each cell's clearance to each shape part: about 60 s at the edge")
     map_cells: Budget = Budget("a sonar-map navigator's grid", 500_000, "cells",
-                               "about 230 MB and 1-3 s a step at the edge")
-    flow_cells: Budget = Budget("flow", 40_000, "cells", "one navigator decision each, about 2 min")
-    image_pixels: Budget = Budget("a picture", 25_000_000, "pixels", "about 100 MB of RGBA")
+                               "about 230 MB and 0.75 s a step at the edge")
+    flow_cells: Budget = Budget("flow", 40_000, "cells", "a navigator decision each: about 40 s and 230 MB at the edge")
+    image_pixels: Budget = Budget("a picture", 25_000_000, "pixels", "an RGBA canvas: about 175 MB and 6 s at the edge")
     world_triangles: Budget = Budget("a world's meshes", 40_000, "triangles in all",
-                                     "about 1 s a step at the edge")
+                                     "each step's clearance to their outline: about 0.7 s a step at the edge")
 
 
 BUDGETS = Budgets()

@@ -12,6 +12,7 @@ import bulletnav.cli.episodes as episodes_cli
 import bulletnav.cli.flow as flow_cli
 import bulletnav.core.world.metrics as metrics
 from bulletnav.core.budgets import BUDGETS, Budget, Budgets
+from bulletnav.core.world.cspace import cspace_grid
 from bulletnav.core.world.loader import load_world
 from bulletnav.errors import UserError
 from bulletnav.plots.flow import flow_figure
@@ -50,7 +51,7 @@ def test_world_metrics_refuses_a_1_km_arena_before_building_its_grid(tmp_path, c
     assert cli(["world", "metrics", world, "--json"]) == 2
     out, err = capfd.readouterr()
     line = one_error_line(err)
-    assert "100,000,000 cells" in line and "world metrics is 4,000,000 cells" in line and world in line
+    assert "100,000,000 cells" in line and "a C-space grid is 4,000,000 cells" in line and world in line
     assert out == "" and started == []
 
 
@@ -68,6 +69,12 @@ def test_a_100_m_arena_gets_metrics_at_a_cell_within_the_budget(tmp_path):
     world = load_world(arena_world(tmp_path, 100, 99))
     cell = metrics.metrics_cell(world)
     assert cell == 0.05 and (100 / cell) ** 2 <= BUDGETS.metrics_cells.limit
+
+
+def test_a_c_space_grid_over_the_budget_is_refused_before_allocating(tmp_path):
+    world = load_world(arena_world(tmp_path, 1000, 999))
+    with pytest.raises(UserError, match="at 0.04 m cells is 625,000,000 cells; the budget of a C-space grid"):
+        cspace_grid(world, 0.35)
 
 
 def test_world_metrics_refuses_many_objects_on_a_large_arena(tmp_path, capfd, monkeypatch, started):

@@ -26,6 +26,7 @@ import numpy as np
 import numpy.typing as npt
 
 from bulletnav.core.arrays import BoolArray, FloatArray, IntArray
+from bulletnav.core.budgets import BUDGETS
 from bulletnav.core.geometry import Shapes2D, clearance
 from bulletnav.core.mapping.plan import astar
 from bulletnav.core.robot.kinematics import TricycleParams
@@ -83,8 +84,11 @@ def shape_parts(world: World) -> int:
 
 def cspace_grid(world: World, radius: float, cell: float = CELL_SIZE) -> CSpace:
     """Rasterise a world's shapes into the C-space of a disc of `radius` [m]
-    (the clearance a chunk of cells at a time: CHUNK_PAIRS bounds its memory)."""
+    (the clearance a chunk of cells at a time: CHUNK_PAIRS bounds its memory;
+    UserError over BUDGETS.metrics_cells, before any allocation)."""
     nx, ny = grid_shape(world.arena, cell)
+    BUDGETS.metrics_cells.check(f"{world.source or world.name}: arena {world.arena[0]:g} x {world.arena[1]:g} m "
+                                f"at {cell:g} m cells is", nx * ny, "use a coarser cell or a smaller arena")
     shapes = Shapes2D.from_world(world)
     chunk = max(1, CHUNK_PAIRS // shape_parts(world))
     near = np.empty(nx * ny)
