@@ -3,6 +3,8 @@ work would blow up memory or time is refused with one line naming the budget, ex
 before the work starts -- or the work scales to fit. "Before the work starts" is an
 event, not a timer: the heavy function is replaced by one that records being called."""
 import json
+import subprocess
+import sys
 
 import numpy as np
 import pytest
@@ -140,3 +142,18 @@ def test_meshes_over_the_triangle_budget_are_one_line(tmp_path, capfd, started):
     line = one_error_line(capfd.readouterr().err)
     assert "its 3 meshes hold 59,988 triangles in all" in line and "is 40,000 triangles" in line
     assert started == []
+
+
+MEASURE = ("import resource, sys\nfrom bulletnav.cli import main\ncode = main(sys.argv[1:])\n"
+           "print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss, code, file=sys.stderr)")
+
+
+@pytest.mark.slow
+def test_world_metrics_of_a_100_m_arena_stays_within_a_gigabyte(tmp_path):
+    """Full size (about 25 s): the C-space at 0.05 m cells, its max RSS measured in a fresh process."""
+    world = arena_world(tmp_path, 100, 99)
+    done = subprocess.run([sys.executable, "-c", MEASURE, "world", "metrics", world, "--json"],
+                          capture_output=True, text=True, timeout=900, check=False)
+    max_rss_kb, code = map(int, done.stderr.split()[-2:])
+    record, = json.loads(done.stdout)["records"]
+    assert code == 0 and record["cell"] == 0.05 and record["feasible"] and max_rss_kb < 1_000_000
