@@ -45,6 +45,7 @@ from bulletnav.navigators.registry import (
     label,
     loads_weights,
     navigator_names,
+    registration,
     weight_navigators,
 )
 from bulletnav.nets.weights import SHIPPED
@@ -239,6 +240,8 @@ def check_model_option(model: str, navigator: str) -> None:
 def check_map_budget(worlds, opts, task: int | None = None) -> None:
     """A sonar-map navigator's grid for every task (or `task`) within BUDGETS.map_cells:
     one line before any run starts, not a MemoryError in each (core/mapping/grid.py)."""
+    if not hasattr(registration(opts.navigator, opts.robot).cls, "map_config"):
+        return  # no sonar map: nothing built here
     config = getattr(build_navigator(opts), "map_config", None)
     if config is None:
         return
