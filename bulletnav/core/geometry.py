@@ -9,7 +9,7 @@ triangles, for the 3D sonar caster. Pure numpy.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any, NamedTuple, TypeVar, overload
 
 import numpy as np
@@ -175,6 +175,33 @@ def clearance(shapes: Shapes2D, points: npt.ArrayLike) -> FloatArray:
     alld = np.concatenate(parts, axis=1)
     nearest: FloatArray = alld.min(axis=1) if alld.shape[1] else np.full(len(p), np.inf)
     return nearest
+
+
+def nearest_clearance(shapes: Shapes2D, points: npt.ArrayLike) -> float:
+    """clearance(shapes, points).min() [m], meeting only the mesh outline edges near the points.
+    Exact: with c the points' centre, R their reach from it and D the clearance at c, every
+    point's clearance is at most D + R, and an edge farther than D + 2R from c is farther than
+    that from every point; a point inside a mesh lies within R of c, so only meshes that near
+    are tested for inside. Rig.clearance's footprint against 640,000 edges: 25 s -> ms."""
+    p = np.asarray(points, float).reshape(-1, 2)
+    if not shapes.n_polygons or len(p) < 2:
+        return float(clearance(shapes, p).min(initial=np.inf))
+    c = p.mean(axis=0)
+    reach = float(np.linalg.norm(p - c, axis=1).max())
+    from_c = point_segment_distances(c[None], shapes.poly_a, shapes.poly_b)  # (1, E) [m]
+    area = np.where(inside_polygons(shapes, c[None]), 0.0, np.minimum.reduceat(from_c, shapes.poly_starts, axis=1))[0]
+    solid = np.concatenate([distance_to_boxes(shapes, p), distance_to_cylinders(shapes, p)], axis=1)
+    bound = min(float(area.min()), float(solid.min(initial=np.inf)) + reach) + 2 * reach  # >= D + 2R
+    near = from_c[0] <= bound
+    edges = point_segment_distances(p, shapes.poly_a[near], shapes.poly_b[near]).min(axis=1, initial=np.inf)
+    close = np.nonzero(area <= reach)[0]
+    if len(close):
+        keep = np.isin(shapes.poly_of, close)
+        sub = replace(shapes, poly_a=shapes.poly_a[keep], poly_b=shapes.poly_b[keep],
+                      poly_of=np.searchsorted(close, shapes.poly_of[keep]), poly_height=shapes.poly_height[close],
+                      poly_smooth=shapes.poly_smooth[close])
+        edges = np.where(inside_polygons(sub, p).any(axis=1), 0.0, edges)
+    return float(min(edges.min(), solid.min(initial=np.inf)))
 
 
 def rect_corners(pose: Pose2, length: float, width: float, forward_offset: float = 0.0) -> FloatArray:

@@ -21,7 +21,7 @@ from typing import Protocol
 import numpy as np
 import numpy.typing as npt
 
-from bulletnav.core.geometry import Pose2, Shapes2D, clearance, rect_corners, wrap_angle
+from bulletnav.core.geometry import Pose2, Shapes2D, nearest_clearance, rect_corners, wrap_angle
 from bulletnav.core.interfaces import Observation, PointCommand, Robot, TricycleCommand
 from bulletnav.core.params import POINT_RADIUS
 from bulletnav.core.robot.kinematics import TricycleParams
@@ -141,7 +141,7 @@ class Rig:
         pose = self.robot.true_pose()
         c, s = math.cos(pose.theta), math.sin(pose.theta)
         pts = self.footprint @ np.array([[c, s], [-s, c]]) + (pose.x, pose.y)
-        return max(0.0, float(clearance(self.shapes, pts).min()) - self.radius)
+        return max(0.0, nearest_clearance(self.shapes, pts) - self.radius)
 
     def close(self) -> None:
         if self.client is not None:

@@ -13,7 +13,9 @@ from reliability_helpers import cli, one_error_line
 import bulletnav.cli.episodes as episodes_cli
 import bulletnav.cli.flow as flow_cli
 import bulletnav.core.world.metrics as metrics
+from bulletnav import resources
 from bulletnav.core.budgets import BUDGETS, Budget, Budgets
+from bulletnav.core.geometry import Shapes2D, clearance, nearest_clearance
 from bulletnav.core.world.cspace import cspace_grid
 from bulletnav.core.world.loader import load_world
 from bulletnav.errors import UserError
@@ -131,17 +133,33 @@ def test_a_picture_over_the_pixel_budget_is_refused_before_drawing(monkeypatch):
     assert "\n" not in str(err.value) and not plt.fignum_exists(fig.number)
 
 
-def test_meshes_over_the_triangle_budget_are_one_line(tmp_path, capfd, started):
+def cylinder_world(tmp_path, count: int, sections: int = 4999) -> str:
+    """`count` meshes of one cylinder of 4 x sections triangles (19,996 by default) in a 12 m arena."""
     trimesh = pytest.importorskip("trimesh")
-    solid = trimesh.creation.cylinder(radius=0.3, height=1.0, sections=4999)  # 19,996 triangles
+    solid = trimesh.creation.cylinder(radius=0.3, height=1.0, sections=sections)
     solid.apply_translation([0, 0, 0.5])
     solid.export(tmp_path / "cyl.stl")
-    meshes = "".join(f'[[mesh]]\nfile = "cyl.stl"\ncenter = [{3 + 2 * i}, 6]\n\n' for i in range(3))
-    world = arena_world(tmp_path, 12, 11, meshes)
+    meshes = "".join(f'[[mesh]]\nfile = "cyl.stl"\ncenter = [{3 + 2 * i}, 6]\n\n' for i in range(count))
+    return arena_world(tmp_path, 12, 11, meshes)
+
+
+def test_meshes_over_the_triangle_budget_are_one_line(tmp_path, capfd, started):
+    world = cylinder_world(tmp_path, 3)
     assert cli(["run", world, "--navigator", "goal", "--robot", "point"]) == 2
     line = one_error_line(capfd.readouterr().err)
     assert "its 3 meshes hold 59,988 triangles in all" in line and "is 40,000 triangles" in line
     assert started == []
+
+
+def test_the_step_clearance_meets_only_the_mesh_edges_near_the_robot(tmp_path):
+    """nearest_clearance (Rig.clearance each step) equals the full clearance's minimum, bit for bit."""
+    shipped = load_world(resources.worlds_dir() / "office-1-chairs-tables.toml")
+    rng = np.random.default_rng(25)
+    for world in (load_world(cylinder_world(tmp_path, 4, sections=200)), shipped):
+        shapes = Shapes2D.from_world(world)
+        for centre in rng.uniform(0.0, min(world.arena), (20, 2)):
+            footprint = centre + rng.uniform(-0.4, 0.4, (100, 2))
+            assert nearest_clearance(shapes, footprint) == float(clearance(shapes, footprint).min())
 
 
 MEASURE = ("import resource, sys\nfrom bulletnav.cli import main\ncode = main(sys.argv[1:])\n"
