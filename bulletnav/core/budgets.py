@@ -58,8 +58,8 @@ class Budgets:
                                "about 230 MB and 0.75 s a step at the edge")
     flow_cells: Budget = Budget("flow", 40_000, "cells", "a navigator decision each: about 40 s and 230 MB at the edge")
     image_pixels: Budget = Budget("a picture", 25_000_000, "pixels", "an RGBA canvas: about 175 MB and 6 s at the edge")
-    world_triangles: Budget = Budget("a world's meshes", 40_000, "triangles in all",
-                                     "each step's clearance to their outline: about 0.7 s a step at the edge")
+    world_triangles: Budget = Budget("a world's meshes", 320_000, "triangles in all",
+                                     "about 460 MB, 13 s to load and 0.6 s a step at the edge")
 
 
 BUDGETS = Budgets()

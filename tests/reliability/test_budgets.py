@@ -139,15 +139,16 @@ def cylinder_world(tmp_path, count: int, sections: int = 4999) -> str:
     solid = trimesh.creation.cylinder(radius=0.3, height=1.0, sections=sections)
     solid.apply_translation([0, 0, 0.5])
     solid.export(tmp_path / "cyl.stl")
-    meshes = "".join(f'[[mesh]]\nfile = "cyl.stl"\ncenter = [{3 + 2 * i}, 6]\n\n' for i in range(count))
+    meshes = "".join(f'[[mesh]]\nfile = "cyl.stl"\ncenter = [{2 + 1.5 * (i % 6)}, {2 + 1.5 * (i // 6)}]\n\n'
+                     for i in range(count))
     return arena_world(tmp_path, 12, 11, meshes)
 
 
 def test_meshes_over_the_triangle_budget_are_one_line(tmp_path, capfd, started):
-    world = cylinder_world(tmp_path, 3)
+    world = cylinder_world(tmp_path, 17)
     assert cli(["run", world, "--navigator", "goal", "--robot", "point"]) == 2
     line = one_error_line(capfd.readouterr().err)
-    assert "its 3 meshes hold 59,988 triangles in all" in line and "is 40,000 triangles" in line
+    assert "its 17 meshes hold 339,932 triangles in all" in line and "is 320,000 triangles" in line
     assert started == []
 
 
