@@ -33,7 +33,9 @@ def metric_records(file: str, world: World, radius: float, cell: float | None = 
 
 
 def _table(records: list[dict]) -> str:
-    lines = [f"{records[0]['world']} ({records[0]['file']})", "  " + " ".join(f"{h:>8}" for h in HEADER)]
+    first = records[0]
+    lines = [f"{first['world']} ({first['file']}, C-space cells of {first['cell']:g} m)",
+             "  " + " ".join(f"{h:>8}" for h in HEADER)]
     for r in records:
         cells = [f"{r[k]:8.3f}" if r["feasible"] else f"{'-':>8}" for k in METRIC_KEYS]
         lines.append("  " + f"{r['task']:>8} " + " ".join(cells) + ("" if r["feasible"] else "  no path"))
