@@ -61,5 +61,8 @@ class Budgets:
     world_triangles: Budget = Budget("a world's meshes", 320_000, "triangles in all",
                                      "about 460 MB, 13 s to load and 0.6 s a step at the edge")
 
+    world_mesh_bytes: Budget = Budget("a world's mesh files", 100_000_000, "bytes in all",
+                                      "each read and parsed once: 67 MB took 9.8 s and 240 MB")
+
 
 BUDGETS = Budgets()

@@ -5,6 +5,7 @@ event, not a timer: the heavy function is replaced by one that records being cal
 import json
 import subprocess
 import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -12,6 +13,7 @@ from reliability_helpers import cli, one_error_line
 
 import bulletnav.cli.episodes as episodes_cli
 import bulletnav.cli.flow as flow_cli
+import bulletnav.core.world.meshes as meshes
 import bulletnav.core.world.metrics as metrics
 from bulletnav import resources
 from bulletnav.core.budgets import BUDGETS, Budget, Budgets
@@ -150,6 +152,18 @@ def test_meshes_over_the_triangle_budget_are_one_line(tmp_path, capfd, started):
     line = one_error_line(capfd.readouterr().err)
     assert "its 17 meshes hold 339,932 triangles in all" in line and "is 320,000 triangles" in line
     assert started == []
+
+
+def test_mesh_files_over_the_byte_budget_are_refused_before_any_is_read(tmp_path, capfd, monkeypatch):
+    world = Path(cylinder_world(tmp_path, 2, sections=200))  # one file of 40,084 bytes, named twice
+    (tmp_path / "other.stl").write_bytes((tmp_path / "cyl.stl").read_bytes())
+    world.write_text(world.read_text().replace('file = "cyl.stl"', 'file = "other.stl"', 1))
+    monkeypatch.setattr(meshes, "BUDGETS", Budgets(world_mesh_bytes=Budget("a world's mesh files", 50_000,
+                                                                           "bytes in all", "a test's budget")))
+    monkeypatch.setattr(meshes, "place_mesh", lambda *a, **k: pytest.fail("a mesh was read"))
+    assert cli(["run", world, "--navigator", "goal", "--robot", "point"]) == 2
+    line = one_error_line(capfd.readouterr().err)
+    assert "its 2 mesh files hold 80,168 bytes in all; the budget of a world's mesh files is 50,000" in line
 
 
 def test_the_step_clearance_meets_only_the_mesh_edges_near_the_robot(tmp_path):

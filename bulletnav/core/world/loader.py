@@ -28,7 +28,7 @@ from bulletnav.core.geometry import (
     distance_to_polygons,
 )
 from bulletnav.core.world import fields as rules
-from bulletnav.core.world.meshes import read_mesh_entry, triangles_problem
+from bulletnav.core.world.meshes import mesh_bytes_problem, read_mesh_entry, triangles_problem
 from bulletnav.core.world.model import ROBOT_CLEARANCE, Box, Cylinder, Mesh, Task, World
 from bulletnav.errors import UserError
 from bulletnav.fileio import read_input_bytes
@@ -139,7 +139,11 @@ def _check_document(doc: dict[str, Any], source: str, folder: Path) -> tuple[lis
         rep.add("task", "at least one [[task]] is required")
     _check_counts(rep, doc)
     too_many = isinstance(doc.get("mesh"), list) and len(doc["mesh"]) > rules.MAX_MESHES
-    meshes = [] if too_many else _objects(rep, doc, "mesh", functools.partial(read_mesh_entry, folder=folder))
+    too_large = None if too_many else mesh_bytes_problem(doc.get("mesh"), folder)
+    if too_large is not None:
+        rep.add("mesh", too_large)
+    meshes = [] if too_many or too_large else _objects(rep, doc, "mesh",
+                                                         functools.partial(read_mesh_entry, folder=folder))
     if (triangles := triangles_problem(meshes)) is not None:
         rep.add("mesh", triangles)
     if arena is not None:

@@ -21,6 +21,7 @@ import hashlib
 import io
 import math
 import os
+import stat
 from pathlib import Path
 from typing import Any
 
@@ -159,3 +160,20 @@ def triangles_problem(meshes: list[tuple[int, Mesh]]) -> str | None:
     total = sum(len(m.faces) for _, m in meshes)
     return BUDGETS.world_triangles.problem(f"its {len(meshes)} meshes hold", total,
                                            "use fewer or coarser meshes")
+
+
+def mesh_bytes_problem(entries: object, folder: Path) -> str | None:
+    """What is wrong with the bytes of a world's distinct mesh files taken together
+    (BUDGETS.world_mesh_bytes), from their sizes before any is read; or None. Files that
+    cannot be stat()ed count 0 here: their own entry says what is wrong with them."""
+    files = {t["file"] for t in entries if isinstance(t, dict) and isinstance(t.get("file"), str)} \
+        if isinstance(entries, list) else set()
+    total = 0
+    for file in files:
+        try:
+            st = os.stat(folder / file)
+        except (OSError, ValueError):
+            continue
+        total += st.st_size if stat.S_ISREG(st.st_mode) else 0
+    return BUDGETS.world_mesh_bytes.problem(f"its {len(files)} mesh files hold", total,
+                                            "use fewer or smaller mesh files")
