@@ -60,7 +60,6 @@ class Budgets:
     image_pixels: Budget = Budget("a picture", 25_000_000, "pixels", "an RGBA canvas: about 175 MB and 6 s at the edge")
     world_triangles: Budget = Budget("a world's meshes", 320_000, "triangles in all",
                                      "about 460 MB, 13 s to load and 0.6 s a step at the edge")
-
     world_mesh_bytes: Budget = Budget("a world's mesh files", 100_000_000, "bytes in all",
                                       "each read and parsed once: 67 MB took 9.8 s and 240 MB")
 
