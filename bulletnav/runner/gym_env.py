@@ -63,6 +63,7 @@ from bulletnav.core.world.generate import generate_world
 from bulletnav.core.world.loader import load_world
 from bulletnav.core.world.model import World
 from bulletnav.resources import worlds_dir
+from bulletnav.runner import gym_checks as checks
 from bulletnav.runner.gym_registration import ENV_ID, register
 from bulletnav.runner.gym_render import FrameView, TopDown
 from bulletnav.runner.options import EpisodeOptions
@@ -89,17 +90,22 @@ class SonarNavEnv(gym.Env):
                  urdf: str | Path | None = None) -> None:
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(f"render_mode {render_mode!r}: one of {self.metadata['render_modes']} or None")
+        checks.check_make({"step": step, "speed": speed, "dt": dt}, max_steps, task, context)
         self.render_mode = render_mode
         self.metadata = {**self.metadata, "render_fps": max(1, round(1.0 / dt))}
-        self.options = EpisodeOptions(robot=robot, dynamics=dynamics, sonar=sonar,
-                                      pose=pose, step=step if robot == "point" else 0.0,
-                                      speed=speed, dt=dt, max_steps=max_steps,
-                                      urdf=str(urdf or "")).resolved()
+        try:
+            self.options = EpisodeOptions(robot=robot, dynamics=dynamics, sonar=sonar,
+                                          pose=pose, step=step if robot == "point" else 0.0,
+                                          speed=speed, dt=dt, max_steps=max_steps,
+                                          urdf=str(urdf or "")).resolved()
+        except ValueError as err:  # "--dt: must lie in ..." -> "SonarNavEnv: dt: must lie in ..."
+            name, _, rest = str(err).removeprefix("--").partition(":")
+            raise ValueError(f"SonarNavEnv: {name.replace('-', '_')}:{rest}") from None
         if self.options.urdf:  # a bad robot file fails here (UserError, one line), not at reset
             TricycleParams.from_urdf(self.options.urdf)
         self.world = _load(world)
-        if self.world is not None and task is not None and not 0 <= task < len(self.world.tasks):
-            raise ValueError(f"task {task}: {self.world.name} has tasks 0..{len(self.world.tasks) - 1}")
+        if self.world is not None and task is not None:
+            checks.whole("SonarNavEnv: task", task, 0, len(self.world.tasks))
         self.task_index, self.context_units = task, bool(context)
         self.max_range = MAX_RANGE[robot]
         self.action_space = spaces.Discrete(N_DIRECTIONS if robot == "point" else len(STEER_ANGLES))
@@ -123,8 +129,7 @@ class SonarNavEnv(gym.Env):
     def _build(self, options: dict) -> None:
         self.close()
         world = self._pick_world(options)
-        index = options.get("task", self.task_index)
-        index = int(self.np_random.integers(len(world.tasks))) if index is None else int(index)
+        index = checks.task_index(options, self.task_index, len(world.tasks), self.np_random)
         self.current_world, self.current_task = world, index
         seeds = np.random.SeedSequence(int(self.np_random.integers(2**63)))
         self._rig = episode_rig(world, world.tasks[index], self.options, seeds)  # the agent decides
@@ -154,8 +159,9 @@ class SonarNavEnv(gym.Env):
     # ---- the Gymnasium API ----------------------------------------------------------------
 
     def reset(self, *, seed: int | None = None, options: dict | None = None):
+        options = checks.check_reset_options(options)
         super().reset(seed=seed)
-        self._build(dict(options or {}))
+        self._build(options)
         self.steps = 0
         self.tracker.reset()
         return self._sense(), self._info()
@@ -172,10 +178,9 @@ class SonarNavEnv(gym.Env):
     def step(self, action):
         if self._rig is None:
             raise RuntimeError("call reset() before step()")
-        if not self.action_space.contains(action):
-            raise ValueError(f"action {action!r} is not in {self.action_space}")
+        action = checks.action(action, int(self.action_space.n))
         before = self.distance
-        self._rig.step(self._command(int(action)), self.options.dt)
+        self._rig.step(self._command(action), self.options.dt)
         self.steps += 1
         obs = self._sense()
         reward = PROGRESS_REWARD * (before - self.distance)

@@ -37,6 +37,7 @@ from bulletnav.core.interfaces import DIRECTION_STEP, STEER_ANGLES
 from bulletnav.core.params import POINT_RADIUS
 from bulletnav.core.robot.kinematics import TricycleParams
 from bulletnav.core.world.generate import generate_world
+from bulletnav.runner import gym_checks as checks
 from bulletnav.runner.batch import sense
 from bulletnav.runner.gym_env import PROGRESS_REWARD, SonarNavEnv
 
@@ -79,8 +80,7 @@ class SonarNavVectorEnv(VectorEnv):
         if world is None:
             seed = options.get("world_seed")
             world = generate_world(int(rng.integers(2**31)) if seed is None else int(seed))
-        index = options.get("task", env.task_index)
-        index = int(rng.integers(len(world.tasks))) if index is None else int(index)
+        index = checks.task_index(options, env.task_index, len(world.tasks), rng)
         rng.integers(2**63)  # the rig's seed (the ideal sonar draws nothing from it)
         task = world.tasks[index]
         budget = self.opts.budget(math.hypot(task.goal[0] - task.start[0], task.goal[1] - task.start[1]))
@@ -154,18 +154,16 @@ class SonarNavVectorEnv(VectorEnv):
                 self._rngs[i] = seeding.np_random(s)[0]
         if not self._ready:
             self._allocate()
-        self._reset_rows(np.arange(self.num_envs), dict(options or {}))
+        self._reset_rows(np.arange(self.num_envs), checks.check_reset_options(options))
         return self._observe(), self._info()
 
     def step(self, actions):
         if not self._ready:
             raise RuntimeError("call reset() before step()")
-        actions = np.asarray(actions)
-        if actions.shape != (self.num_envs,) or not self.action_space.contains(actions.astype(np.int64)):
-            raise ValueError(f"actions {actions!r} are not in {self.action_space}")
+        actions = self._checked(actions)
         restart = np.flatnonzero(self.done)
         before = self.distance.copy()
-        self._act(actions.astype(int))
+        self._act(actions)
         if len(restart):
             self._reset_rows(restart, {})
         self.steps += 1
@@ -180,6 +178,14 @@ class SonarNavVectorEnv(VectorEnv):
         reward, terminated, truncated = np.where(fresh, 0.0, reward), terminated & ~fresh, truncated & ~fresh
         self.done = terminated | truncated
         return obs, reward, terminated, truncated, self._info()
+
+    def _checked(self, actions) -> np.ndarray:
+        """(num_envs,) ints, each checked as SonarNavEnv.step checks its action (the same message)."""
+        arr = np.asarray(actions, dtype=object) if not isinstance(actions, np.ndarray) else actions
+        if arr.shape != (self.num_envs,):
+            raise ValueError(f"step: actions: must have shape ({self.num_envs},), got {np.shape(arr)}")
+        n = int(self.single.action_space.n)
+        return np.array([checks.action(a, n) for a in arr.tolist()], dtype=int)
 
     def _info(self) -> dict:
         return {"goal_distance": self.distance.copy(), "steps": self.steps.copy()}

@@ -10,6 +10,7 @@ import io
 import subprocess
 from pathlib import Path
 
+import numpy as np
 import pytest
 from reliability_helpers import BULLETNAV, cli, one_error_line
 
@@ -94,3 +95,80 @@ def test_a_short_suite_row_is_refused(tmp_path):
 
 def test_the_shipped_suite_reads_whole():
     assert len(read_suite(SUITE)) == len((SUITE / "suite.csv").read_text().splitlines()) - 1
+
+
+# ---- the Gym API: clear ValueErrors naming the argument ---------------------------------
+
+def _env(**kwargs):
+    from bulletnav.runner.gym_env import SonarNavEnv
+
+    return SonarNavEnv(**{"robot": "point", "world": "sim-1-scatter", **kwargs})
+
+
+@pytest.mark.parametrize(("kwargs", "message"), [
+    ({"robot": "tricycle", "dt": 0}, "SonarNavEnv: dt: must be a number > 0 s, got 0"),
+    ({"dt": float("nan")}, "SonarNavEnv: dt: must be a number > 0 s, got nan"),
+    ({"dt": 5.0}, "SonarNavEnv: dt: must lie in [0.01, 1] s, got 5"),
+    ({"speed": "fast"}, "SonarNavEnv: speed: must be a number > 0 m/s, got 'fast'"),
+    ({"step": True}, "SonarNavEnv: step: must be a number > 0 m, got True"),
+    ({"max_steps": 2.5}, "SonarNavEnv: max_steps: must be an int in [0, "),
+    ({"task": 99}, "SonarNavEnv: task: must be an int in [0, "),
+    ({"task": "2"}, "SonarNavEnv: task: must be an int in [0, "),
+    ({"context": "yes"}, "SonarNavEnv: context: must be True or False, got 'yes'"),
+    ({"robot": "tank"}, "SonarNavEnv: robot: must be one of"),
+])
+def test_make_refuses_bad_keywords_naming_them(kwargs, message):
+    with pytest.raises(ValueError) as err:
+        _env(**kwargs)
+    assert str(err.value).startswith(message), str(err.value)
+
+
+@pytest.mark.parametrize("task", [99, 1000, -1, "2", 2.9, True, [1]])
+def test_reset_refuses_a_task_that_is_no_index_of_the_world(task):
+    env = _env()
+    n = len(env.world.tasks)
+    with pytest.raises(ValueError, match=rf"^reset: options\['task'\]: must be an int in \[0, {n}\), got "):
+        env.reset(seed=0, options={"task": task})
+
+
+def test_reset_runs_the_task_it_reports():
+    env = _env()
+    _, info = env.reset(seed=0, options={"task": np.int64(1)})
+    assert info["task"] == env.current_task == 1
+
+
+@pytest.mark.parametrize(("options", "message"), [
+    ({"tsk": 1}, "reset: options: unknown key 'tsk'"), ([("task", 1)], "reset: options: must be a dict"),
+    ({"world_seed": -5}, "reset: options['world_seed']: must be an int in [0, "),
+    ({"world_seed": "7"}, "reset: options['world_seed']: must be an int in [0, "),
+])
+def test_reset_refuses_bad_options(options, message):
+    with pytest.raises(ValueError) as err:
+        _env(world=None).reset(seed=0, options=options)
+    assert str(err.value).startswith(message), str(err.value)
+
+
+@pytest.mark.parametrize("action", [3.7, 0.5, -1, 12, "2", True, np.float64(1.0), np.array([1, 2])])
+def test_the_vector_env_refuses_each_action_as_the_single_env_does(action):
+    from bulletnav.runner.gym_vector import SonarNavVectorEnv
+
+    single, vector = _env(), SonarNavVectorEnv(2, robot="point", world="sim-1-scatter")
+    single.reset(seed=0)
+    vector.reset(seed=0)
+    with pytest.raises(ValueError) as one:
+        single.step(action)
+    with pytest.raises(ValueError) as many:
+        vector.step(np.array([action, 1], dtype=object) if np.ndim(action) == 0 else [action, action])
+    assert str(one.value).startswith("step: action") and str(many.value).startswith("step: action")
+    if np.ndim(action) == 0:
+        assert str(many.value) == str(one.value)
+
+
+def test_the_vector_env_refuses_float_actions_it_used_to_truncate():
+    from bulletnav.runner.gym_vector import SonarNavVectorEnv
+
+    vector = SonarNavVectorEnv(4, robot="point", world="sim-1-scatter")
+    vector.reset(seed=0)
+    with pytest.raises(ValueError, match=r"^step: action: must be an int in \[0, 12\), got 3.7$"):
+        vector.step([3.7, 0.5, -0.5, 11.9])
+    assert vector.step(np.array([3, 0, 1, 11]))[0].shape[0] == 4
