@@ -82,6 +82,7 @@ def _load(world) -> World | None:
 class SonarNavEnv(gym.Env):
     metadata = {"render_modes": ["rgb_array"], "render_fps": round(1.0 / CONTROL_DT)}
     observation_space: spaces.Box
+    action_space: spaces.Discrete
 
     def __init__(self, robot: str = "point", dynamics: str = "kinematic", sonar: str = "ideal",
                  world=None, task: int | None = None, context: bool = True, step: float = CONTEXT_STEP,
