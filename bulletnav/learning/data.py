@@ -75,6 +75,7 @@ from bulletnav.fileio import read_input_bytes
 from bulletnav.learning.demos import design_worlds, designed_rows
 from bulletnav.learning.designs import design_for
 from bulletnav.learning.generate import mirror_row, originals
+from bulletnav.nets.dataset import read_npz
 
 KINDS = ("reactive", "context", "tricycle")
 PAPER_SIZE = {"reactive": 140, "context": 30, "tricycle": 47}  # before mirroring
@@ -187,6 +188,5 @@ def dataset_bytes(arrays: dict[str, np.ndarray]) -> bytes:
 
 def load_dataset(path) -> tuple[dict[str, np.ndarray], dict]:
     """Arrays and the parsed metadata of a dataset file."""
-    with np.load(io.BytesIO(read_input_bytes(path)), allow_pickle=False) as z:
-        arrays = {k: z[k] for k in z.files}
+    arrays = read_npz(io.BytesIO(read_input_bytes(path)), str(path))
     return arrays, json.loads(str(arrays.pop("metadata")))

@@ -30,6 +30,7 @@ from __future__ import annotations
 import hashlib
 import io
 import json
+import math
 import zipfile
 import zlib
 from dataclasses import dataclass, field
@@ -51,6 +52,9 @@ from bulletnav.fileio import read_input_bytes
 # [bytes] a dataset's arrays once unzipped (the .npz itself: fileio.MAX_INPUT_BYTES); a
 # zip bomb of 10 MB would otherwise unpack to gigabytes
 MAX_UNPACKED_BYTES = 100 * 1000 * 1000
+MAX_KEY = 64  # [characters] of an array's name in an .npz file
+MAX_DIMS = 3  # an array of a dataset has at most this many dimensions (pose: 2)
+DTYPE_KINDS = "biufU"  # bool, ints, floats, text (the metadata): no objects, no raw bytes
 FLOAT_ARRAYS = ("inputs", "targets", "contexts")  # finite floating point; targets in [0, 1]
 
 
@@ -145,14 +149,45 @@ def _read_arrays(p: Path, source: str) -> dict[str, np.ndarray]:
         raise UserError(f"{source}: no such file") from None
     except OSError as err:
         raise UserError(f"{source}: cannot read ({err.strerror or err})") from None
+    return read_npz(buf, source)
+
+
+def read_npz(buf: io.BytesIO, source: str) -> dict[str, npt.NDArray[Any]]:
+    """The arrays of .npz bytes, each member checked before it is read: named NAME.npy with
+    NAME a plain key, an .npy header (magic, version, dtype, shape), no objects (nothing
+    unpickled); any other member is a UserError naming it."""
     if not zipfile.is_zipfile(buf):
         raise UserError(f"{source}: not an .npz dataset (not a zip archive)")
     try:
         _check_unpacked_size(buf, source)
-        with np.load(buf, allow_pickle=False) as npz:
-            return {k: npz[k] for k in npz.files}
+        with zipfile.ZipFile(buf) as zf:
+            return dict(_member(zf, info, source) for info in zf.infolist())
     except (OSError, ValueError, EOFError, zipfile.BadZipFile, zlib.error) as err:
         raise UserError(f"{source}: not a readable .npz dataset ({err})") from None
+
+
+def _member(zf: zipfile.ZipFile, info: zipfile.ZipInfo, source: str) -> tuple[str, npt.NDArray[Any]]:
+    name = info.filename
+    key = name[:-len(".npy")] if name.endswith(".npy") else ""
+    if not (key.isidentifier() and key.isascii() and len(key) <= MAX_KEY):
+        raise UserError(f"{source}: member {name!r} is not an array (expected NAME.npy, NAME a plain "
+                        f"key of at most {MAX_KEY} characters)")
+    with zf.open(info) as f:
+        try:
+            version = np.lib.format.read_magic(f)
+            shape, _, dtype = (np.lib.format.read_array_header_1_0(f) if version == (1, 0)
+                               else np.lib.format.read_array_header_2_0(f))
+        except ValueError as err:
+            raise UserError(f"{source}: member {name!r} is not an .npy array ({err})") from None
+    if dtype.hasobject or dtype.kind not in DTYPE_KINDS:
+        raise UserError(f"{source}: member {name!r} has dtype {dtype}, expected numbers, bools or text")
+    if len(shape) > MAX_DIMS:
+        raise UserError(f"{source}: member {name!r} has {len(shape)} dimensions, at most {MAX_DIMS}")
+    if math.prod(shape) * dtype.itemsize > info.file_size:
+        raise UserError(f"{source}: member {name!r}: its header claims shape {shape} of {dtype}, "
+                        f"more than its {info.file_size:,} bytes hold")
+    with zf.open(info) as f:
+        return key, np.lib.format.read_array(f, allow_pickle=False)
 
 
 def _check_unpacked_size(buf: io.BytesIO, source: str) -> None:

@@ -8,6 +8,7 @@ a ValueError that names the argument.
 import csv
 import io
 import subprocess
+import zipfile
 from pathlib import Path
 
 import numpy as np
@@ -172,3 +173,42 @@ def test_the_vector_env_refuses_float_actions_it_used_to_truncate():
     with pytest.raises(ValueError, match=r"^step: action: must be an int in \[0, 12\), got 3.7$"):
         vector.step([3.7, 0.5, -0.5, 11.9])
     assert vector.step(np.array([3, 0, 1, 11]))[0].shape[0] == 4
+
+
+# ---- train --data: npz members checked without unpickling -------------------------------
+
+def _npz(tmp_path, members: dict[str, bytes]) -> Path:
+    path = tmp_path / "raw.npz"
+    with zipfile.ZipFile(path, "w") as zf:
+        for name, data in members.items():
+            zf.writestr(name, data)
+    return path
+
+
+def _npy(array) -> bytes:
+    buf = io.BytesIO()
+    np.lib.format.write_array(buf, np.asanyarray(array), allow_pickle=True)
+    return buf.getvalue()
+
+
+def _claiming(shape) -> bytes:
+    """An .npy header claiming `shape` float64, with 8 bytes of data."""
+    buf = io.BytesIO()
+    np.lib.format.write_array_header_1_0(buf, {"descr": "<f8", "fortran_order": False, "shape": shape})
+    return buf.getvalue() + b"\0" * 8
+
+
+@pytest.mark.parametrize(("members", "says"), [
+    ({"inputs.npy": b"not an array", "targets.npy": b"x"}, "member 'inputs.npy' is not an .npy array"),
+    ({"inputs.txt": b"x"}, "member 'inputs.txt' is not an array"),
+    ({"../inputs.npy": b"x"}, "member '../inputs.npy' is not an array"),
+    ({"inputs.npy": _npy(np.array([{"a": 1}], dtype=object))}, "has dtype object"),
+    ({"inputs.npy": _npy(np.zeros(3, "V8"))}, "has dtype |V8"),
+    ({"inputs.npy": _npy(np.zeros((1, 1, 1, 1)))}, "has 4 dimensions"),
+    ({"inputs.npy": _claiming((10**9, 24))}, "more than its"),
+])
+def test_npz_members_are_checked_before_they_are_read(tmp_path, capfd, members, says):
+    data = _npz(tmp_path, members)
+    line = bad(["train", "--net", "reactive", "--algo", "rprop", "--epochs", "1", "--data", data,
+                "--out", tmp_path / "n.safetensors"], capfd, mention=f"--data {data}")
+    assert says in line and not (tmp_path / "n.safetensors").exists(), line
