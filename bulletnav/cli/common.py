@@ -22,7 +22,7 @@ from pathlib import Path
 from typing import Any, TextIO
 
 from bulletnav.core.params import POINT_RADIUS
-from bulletnav.errors import Terminated, UserError
+from bulletnav.errors import Terminated, UserError, one_line
 from bulletnav.fileio import PLOT_FORMATS, atomic_write_bytes, atomic_write_text, dumps_json, plot_format  # noqa: F401 (re-exported)
 from bulletnav.runner.dask_backend import check_address, connect
 from bulletnav.runner.journal import read_journal
@@ -37,7 +37,7 @@ class ArgParser(argparse.ArgumentParser):
     """argparse with a one-line error (argparse prints usage plus a line)."""
 
     def error(self, message: str) -> None:  # type: ignore[override]
-        sys.stderr.write(f"{self.prog}: error: {message}\n")
+        sys.stderr.write(f"{self.prog}: error: {one_line(message)}\n")
         raise SystemExit(EXIT_BAD_INPUT)
 
 
@@ -78,7 +78,7 @@ def run_handler(args: argparse.Namespace) -> int:
         with sigterm_raises(), (stdout_to_stderr() if use_json else contextlib.nullcontext()):
             return int(args.func(args) or 0)
     except UserError as err:
-        sys.stderr.write(f"bulletnav: error: {_one_line(str(err))}\n")
+        sys.stderr.write(f"bulletnav: error: {one_line(str(err))}\n")
         return EXIT_BAD_INPUT
     except Terminated:
         sys.stderr.write("bulletnav: terminated\n")
@@ -105,10 +105,6 @@ def sigterm_raises() -> Iterator[None]:
 def _terminate(signum, frame) -> None:
     signal.signal(signal.SIGTERM, signal.SIG_DFL)  # a second SIGTERM ends the process outright
     raise Terminated()
-
-
-def _one_line(text: str) -> str:
-    return " ".join(text.split())
 
 
 # ---- option types that fail with a clean message ---------------------------

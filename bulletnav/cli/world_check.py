@@ -11,6 +11,7 @@ import sys
 
 from bulletnav.cli.common import EXIT_BAD_INPUT, EXIT_OK, emit_json
 from bulletnav.core.world.loader import inspect_world
+from bulletnav.errors import printable
 
 
 def check_file(path: str) -> dict:
@@ -29,7 +30,7 @@ def check_command(args) -> int:
             sys.stderr.write(line + "\n")
         if entry["valid"]:
             meshes = f"{entry['meshes']} meshes, " if entry["meshes"] else ""
-            sys.stderr.write(f"ok {entry['file']}: {entry['boxes']} boxes, "
+            sys.stderr.write(f"ok {printable(entry['file'])}: {entry['boxes']} boxes, "
                              f"{entry['cylinders']} cylinders, {meshes}{entry['tasks']} tasks\n")
     all_valid = all(entry["valid"] for entry in results)
     if getattr(args, "json", False):

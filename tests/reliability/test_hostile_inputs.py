@@ -16,7 +16,7 @@ import pytest
 from reliability_helpers import BULLETNAV, cli, one_error_line
 
 from bulletnav.core.world.suite_csv import MAX_FIELD, read_suite
-from bulletnav.errors import UserError
+from bulletnav.errors import UserError, one_line, printable
 from bulletnav.resources import worlds_dir
 
 TIMEOUT = 60  # [s] a subprocess that takes longer has hung
@@ -212,3 +212,33 @@ def test_npz_members_are_checked_before_they_are_read(tmp_path, capfd, members, 
     line = bad(["train", "--net", "reactive", "--algo", "rprop", "--epochs", "1", "--data", data,
                 "--out", tmp_path / "n.safetensors"], capfd, mention=f"--data {data}")
     assert says in line and not (tmp_path / "n.safetensors").exists(), line
+
+
+# ---- user text on the terminal: control characters escaped ------------------------------
+
+ESC = "\x1b[2J\x1b[31m\x07\u202e\x9b"  # clear screen, red, bell, bidi override, CSI
+
+
+def test_one_line_escapes_every_control_character_and_keeps_text():
+    assert one_line(f"a\n b\t{ESC}é 東") == "a b \\x1b[2J\\x1b[31m\\x07\\u202e\\x9bé 東"
+    assert printable("plain text: ok") == "plain text: ok"
+
+
+@pytest.mark.parametrize("argv", [
+    ["world", "check", f"/nonexistent/{ESC}.toml"],
+    ["run", f"/nonexistent/{ESC}.toml", "--navigator", "teacher", "--robot", "point"],
+    ["robot", "straight", "--distance", "0.5", "--speed", "0.2", "--urdf", f"/nonexistent/{ESC}.urdf"],
+    ["run", "sim-1-scatter", "--navigator", f"nav{ESC}"],
+])
+def test_user_text_reaches_the_terminal_escaped(argv, capfd):
+    cli(argv)
+    _, err = capfd.readouterr()
+    line = one_error_line(err)
+    assert line.isprintable() and "\\x1b[2J" in line, line
+
+
+def test_a_suite_field_with_escapes_is_quoted_escaped(tmp_path, capfd):
+    folder = _suite(tmp_path, "family", f"fam{ESC}")
+    line = bad(["eval", "--suite", folder, "--navigator", "teacher", "--robot", "point", "--no-progress"],
+               capfd, mention="column family")
+    assert line.isprintable() and "fam\\x1b[2J" in line, line

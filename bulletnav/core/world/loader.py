@@ -30,7 +30,7 @@ from bulletnav.core.geometry import (
 from bulletnav.core.world import fields as rules
 from bulletnav.core.world.meshes import read_mesh_entry
 from bulletnav.core.world.model import ROBOT_CLEARANCE, Box, Cylinder, Mesh, Task, World
-from bulletnav.errors import UserError
+from bulletnav.errors import UserError, one_line
 from bulletnav.fileio import read_input_bytes
 
 # [m] slack for edges and clearances: dump_world rounds to 6 decimals (1 um),
@@ -75,7 +75,7 @@ def inspect_world(path: str | Path) -> tuple[list[str], World | None]:
     source = str(path)
     text, problem = _read_text(Path(path))
     if problem:
-        return [_one_line(f"{source}: {problem}")], None
+        return [one_line(f"{source}: {problem}")], None
     return inspect_text(text, source)
 
 
@@ -88,11 +88,11 @@ def inspect_text(text: str, source: str = "<string>", folder: str | Path | None 
     try:
         doc = tomllib.loads(text)
     except tomllib.TOMLDecodeError as err:
-        return [_one_line(f"{source}: not TOML: {err}")], None
+        return [one_line(f"{source}: not TOML: {err}")], None
     except RecursionError:
         return [f"{source}: not TOML: arrays or tables nested too deeply"], None
     problems, world = _check_document(doc, source, Path(folder) if folder is not None else Path(source).parent)
-    return [_one_line(p) for p in problems], world
+    return [one_line(p) for p in problems], world
 
 
 def _read_text(path: Path) -> tuple[str, str | None]:
@@ -117,10 +117,6 @@ def _summary(problems: list[str], source: str) -> str:
     if len(problems) == 1:
         return problems[0]
     return f"{problems[0]} (and {len(problems) - 1} more; run `bulletnav world check {source}`)"
-
-
-def _one_line(text: str) -> str:
-    return " ".join(text.split())
 
 
 # ---- the document ------------------------------------------------------------
