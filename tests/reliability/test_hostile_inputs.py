@@ -7,6 +7,7 @@ a ValueError that names the argument.
 """
 import csv
 import io
+import struct
 import subprocess
 import zipfile
 from pathlib import Path
@@ -15,6 +16,7 @@ import numpy as np
 import pytest
 from reliability_helpers import BULLETNAV, cli, one_error_line
 
+from bulletnav.core.robot.urdf_check import check_urdf
 from bulletnav.core.world.suite_csv import MAX_FIELD, read_suite
 from bulletnav.errors import UserError, one_line, printable
 from bulletnav.resources import worlds_dir
@@ -242,3 +244,128 @@ def test_a_suite_field_with_escapes_is_quoted_escaped(tmp_path, capfd):
     line = bad(["eval", "--suite", folder, "--navigator", "teacher", "--robot", "point", "--no-progress"],
                capfd, mention="column family")
     assert line.isprintable() and "fam\\x1b[2J" in line, line
+
+
+# ---- URDF meshes: read with trimesh before PyBullet sees them ---------------------------
+
+SHIPPED_URDF = Path(__file__).resolve().parents[2] / "urdf" / "tricycle.urdf"
+FORK_BOX = '<geometry><box size="0.05 0.07 0.01"/></geometry>'
+
+
+def _urdf_with_mesh(tmp_path, filename: str, data: bytes | None = None, name: str = "fork.stl") -> Path:
+    """The shipped tricycle with its steering fork's collision box a <mesh filename>."""
+    if data is not None:
+        (tmp_path / name).write_bytes(data)
+    text = SHIPPED_URDF.read_text()
+    collision = text.index("<collision>", text.index('<link name="steering_fork">'))
+    at = text.index(FORK_BOX, collision)
+    text = text[:at] + f'<geometry><mesh filename="{filename}"/></geometry>' + text[at + len(FORK_BOX):]
+    path = tmp_path / "robot.urdf"
+    path.write_text(text)
+    return path
+
+
+def _binary_stl(triangles: np.ndarray, count: int | None = None) -> bytes:
+    """A binary STL of (n, 3, 3) corners; `count` overrides the header's triangle count."""
+    body = b"".join(struct.pack("<12fH", 0, 0, 0, *tri.ravel(), 0) for tri in triangles)
+    return b"\0" * 80 + struct.pack("<I", len(triangles) if count is None else count) + body
+
+
+TETRA = np.array([[[0, 0, 0], [0.05, 0, 0], [0, 0.05, 0]], [[0, 0, 0], [0, 0.05, 0], [0, 0, 0.05]],
+                  [[0, 0, 0], [0, 0, 0.05], [0.05, 0, 0]], [[0.05, 0, 0], [0, 0, 0.05], [0, 0.05, 0]]])
+
+
+@pytest.mark.parametrize(("data", "says"), [
+    (b"\0" * 80 + struct.pack("<I", 85_899_346) + b"\0" * 4, "claims 85,899,346 triangles"),
+    (_binary_stl(TETRA, count=5), "claims 5 triangles"),
+    (_binary_stl(TETRA)[:-1], "claims 4 triangles"),
+    (b"\0" * 40, "84-byte header"),
+    (b"solid x\nfacet normal 0 0 0\nouter loop\nvertex 0 0 0\nendloop\nendfacet\nendsolid\n", "binary STL"),
+    (_binary_stl(np.zeros((3, 3, 3))), "degenerate mesh"),
+    (_binary_stl(np.full((2, 3, 3), np.nan)), "finite"),
+])
+def test_a_urdf_stl_that_would_crash_or_vanish_in_pybullet_is_one_line(tmp_path, capfd, data, says):
+    urdf = _urdf_with_mesh(tmp_path, "fork.stl", data)
+    line = bad(["robot", "straight", "--distance", "0.5", "--speed", "0.2", "--urdf", urdf], capfd,
+               mention=f"{urdf}: <mesh filename='fork.stl'>")
+    assert says in line, line
+
+
+@pytest.mark.parametrize(("name", "data", "says"), [
+    ("fork.obj", b"hello world\n", "no triangles"), ("fork.ply", b"ply\n", "unknown mesh format '.ply'"),
+    ("fork.dae", b"<not collada", "cannot read the mesh"), ("fork", b"x", "unknown mesh format ''"),
+])
+def test_a_urdf_mesh_pybullet_would_drop_is_refused(tmp_path, capfd, name, data, says):
+    urdf = _urdf_with_mesh(tmp_path, name, data, name)
+    line = bad(["run", "sim-1-scatter", "--urdf", urdf, "--json"], capfd, mention=f"<mesh filename={name!r}>")
+    assert says in line, line
+
+
+def test_a_urdf_naming_etc_passwd_is_one_line_before_the_banner(tmp_path):
+    urdf = _urdf_with_mesh(tmp_path, "/etc/passwd")
+    for argv in (["robot", "straight", "--distance", "0.5", "--speed", "0.2", "--urdf", urdf],
+                 ["run", "sim-1-scatter", "--urdf", urdf]):
+        line = bad_process(argv, mention=f"{urdf}: <mesh filename='/etc/passwd'>: unknown mesh format")
+        assert "bulletnav-urdf-" not in line, line
+
+
+def test_a_sound_urdf_mesh_loads_in_pybullet(tmp_path, capfd):
+    urdf = _urdf_with_mesh(tmp_path, "fork.stl", _binary_stl(TETRA))
+    assert cli(["robot", "straight", "--distance", "0.3", "--speed", "0.2", "--urdf", urdf]) == 0
+    err = capfd.readouterr().err
+    assert "Warning" not in err and "error" not in err, err  # PyBullet loaded the mesh without a word
+
+
+def test_a_bad_mesh_scale_is_refused(tmp_path):
+    urdf = _urdf_with_mesh(tmp_path, "fork.stl", _binary_stl(TETRA))
+    urdf.write_text(urdf.read_text().replace('filename="fork.stl"', 'filename="fork.stl" scale="1 0 nan"'))
+    with pytest.raises(UserError, match="<mesh scale='1 0 nan'>: expected 3 finite number"):
+        check_urdf(urdf)
+
+
+# ---- world meshes: one line, and the real reason ----------------------------------------
+
+MESH_WORLD = """name = "w"
+arena = [4.0, 3.0]
+
+[[mesh]]
+file = "{file}"
+center = [2.0, 1.5]
+
+[[task]]
+start = [0.5, 0.5, 0]
+goal = [3.5, 2.5]
+"""
+
+
+def _box_obj(size, z0=0.0) -> str:
+    """A closed box of `size` (x, y, z) [m] from z0 up, as OBJ text (outward winding)."""
+    sx, sy, sz = size
+    v = [(x * sx - sx / 2, y * sy - sy / 2, z0 + z * sz) for x in (0, 1) for y in (0, 1) for z in (0, 1)]
+    f = [(1, 2, 4), (1, 4, 3), (5, 7, 8), (5, 8, 6), (1, 5, 6), (1, 6, 2), (3, 4, 8), (3, 8, 7),
+         (1, 3, 7), (1, 7, 5), (2, 6, 8), (2, 8, 4)]
+    return "".join(f"v {a} {b} {c}\n" for a, b, c in v) + "".join(f"f {a} {b} {c}\n" for a, b, c in f)
+
+
+def _mesh_world(tmp_path, name: str, text: str) -> Path:
+    (tmp_path / name).write_text(text)
+    path = tmp_path / "w.toml"
+    path.write_text(MESH_WORLD.format(file=name))
+    return path
+
+
+FLAT_TETRA = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0.3 0.3 0\nf 1 3 2\nf 1 2 4\nf 2 3 4\nf 1 4 3\n"
+
+
+@pytest.mark.parametrize("text", [FLAT_TETRA, _box_obj((0.5, 0.5, 0.0)), _box_obj((0.0, 0.0, 0.6))])
+def test_a_zero_volume_world_mesh_is_one_line_without_warnings(tmp_path, text):
+    world = _mesh_world(tmp_path, "flat.obj", text)
+    line = bad_process(["world", "check", world], mention="mesh[0].file")
+    assert "Warning" not in line, line
+
+
+@pytest.mark.parametrize("size", [(1e-6, 0.5, 0.6), (0.5, 0.001, 0.6)])
+def test_a_too_thin_world_mesh_says_so_with_its_size(tmp_path, capfd, size):
+    world = _mesh_world(tmp_path, "thin.obj", _box_obj(size))
+    line = bad(["world", "check", world], capfd, mention="too thin")
+    assert "at least 0.005 m" in line and "does not reach" not in line, line

@@ -13,8 +13,10 @@ the first problem; urdf_problems(text) lists them all. Checked:
     is a unit vector; each wheel (the child link of a continuous joint) has
     collision radii in WHEEL_RADIUS;
   - files: every mesh exists as a regular file of at most 10 MB (PyBullet
-    only warns about a missing one, on stdout), and the joints the caller
-    needs exist (the tricycle's five: sim/robot_parts.JOINT_NAMES).
+    only warns about a missing one, on stdout) that trimesh reads as a mesh
+    PyBullet can load (core/robot/urdf_meshes.py: format, binary STL size,
+    triangle count, not degenerate), and the joints the caller needs exist
+    (the tricycle's five: sim/robot_parts.JOINT_NAMES).
 Everything is checked before PyBullet is imported, so a bad file is one line
 and never follows PyBullet's build banner.
 """
@@ -26,6 +28,7 @@ from pathlib import Path
 
 import numpy as np
 
+from bulletnav.core.robot.urdf_meshes import mesh_problem
 from bulletnav.errors import UserError
 from bulletnav.fileio import check_input_file, read_input_bytes
 
@@ -156,6 +159,7 @@ _NUMBERS = (
     (".//origin", "xyz", 3, False), (".//origin", "rpy", 3, False), ("joint/axis", "xyz", 3, False),
     (".//geometry/box", "size", 3, True), (".//geometry/cylinder", "radius", 1, True),
     (".//geometry/cylinder", "length", 1, True), (".//geometry/sphere", "radius", 1, True),
+    (".//geometry/mesh", "scale", 3, True),
 )
 
 
@@ -308,4 +312,7 @@ def _mesh_problems(root: ET.Element, folder: Path | None) -> list[str]:
         except (OSError, ValueError) as err:  # ValueError: a NUL byte in the name
             problems.append(f"<mesh filename={name!r}>: cannot read {folder / path} "
                             f"({getattr(err, 'strerror', None) or err})")
+            continue
+        if why := mesh_problem(folder / path, name):
+            problems.append(why)
     return problems

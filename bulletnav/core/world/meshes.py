@@ -4,7 +4,9 @@ read_mesh_entry(rep, where, table, folder) reads one [[mesh]] table for the
 loader; place_mesh(path, file, center, scale, yaw, surface) -> Mesh, or
 MeshError whose message is one line. The file (OBJ, STL, PLY or OFF, at most 10 MB, read through
 fileio.read_input_bytes) must hold one closed solid (watertight, consistently
-wound, with a volume) of at most MAX_FACES triangles. It is scaled, turned by
+wound, with a volume) of at most MAX_FACES triangles (core/mesh_files.py reads
+it: a binary STL's header count matches its size, no warnings reach stderr).
+Placed, each side measures at least mesh_files.MIN_EXTENT (5 mm). It is scaled, turned by
 yaw about z and moved so that its own origin lands at (center, 0), then cut
 with trimesh.section at the sonar plane: the closed loops of that cut are the
 outline that collisions, clearance and the level sonar use (core/geometry.py
@@ -18,7 +20,6 @@ from __future__ import annotations
 
 import functools
 import hashlib
-import io
 import math
 import os
 from pathlib import Path
@@ -27,6 +28,7 @@ from typing import Any
 import numpy as np
 
 from bulletnav.core.arrays import FloatArray, IntArray
+from bulletnav.core.mesh_files import MeshFileError, parse_mesh, quiet, thin_problem
 from bulletnav.core.robot.kinematics import TricycleParams
 from bulletnav.core.world import fields as rules
 from bulletnav.core.world.model import Mesh
@@ -37,8 +39,7 @@ MAX_FACES = 20_000  # triangles per mesh: bounds the analytic caster's work (ray
 MIN_LOOP_POINTS = 3  # a loop of the cut with fewer points is noise
 
 
-class MeshError(ValueError):
-    """A mesh file that cannot be an obstacle; str() is one line (without the file's key)."""
+MeshError = MeshFileError  # a mesh file that cannot be an obstacle; str() is one line (without the key)
 
 
 def sonar_plane() -> float:
@@ -54,9 +55,14 @@ def place_mesh(path: Path, file: str, center: tuple[float, float], scale: float 
     rot = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
     vertices = (scale * local) @ rot.T + np.array([center[0], center[1], 0.0])
     vertices.flags.writeable = False
+    if why := thin_problem(vertices):
+        raise MeshError(f"{path}: {why}")
     outline = _cut(vertices, faces, sonar_plane())
+    low, high = vertices[:, 2].min(), vertices[:, 2].max()
+    if not outline and low <= sonar_plane() <= high:
+        raise MeshError(f"{path}: its cut at the sonar plane ({sonar_plane():g} m) has no closed outline "
+                        "of 3 or more distinct points, so collisions and the 2D sonar could not see it")
     if not outline:
-        low, high = vertices[:, 2].min(), vertices[:, 2].max()
         raise MeshError(f"{path}: spans z = {low:g} .. {high:g} m and so does not reach the sonar plane "
                         f"({sonar_plane():g} m), where collisions and the 2D sonar see obstacles")
     return Mesh(file, center, scale, yaw, surface, digest, vertices, faces, outline)
@@ -103,43 +109,27 @@ def _read_version(path: str, suffix: str, mtime_ns: int, size: int) -> tuple[str
         data = read_input_bytes(path)
     except (OSError, ValueError) as err:
         raise MeshError(f"{path}: cannot read the mesh ({getattr(err, 'strerror', None) or err})") from None
-    mesh = _parse(path, data, suffix)
-    vertices = np.array(mesh.vertices, float)
-    faces = np.array(mesh.faces, np.intp)
-    _check_solid(path, mesh, vertices, faces)
+    mesh, vertices, faces = parse_mesh(data, suffix, path, MAX_FACES, "a mesh obstacle")
+    _check_solid(path, mesh)
     vertices.flags.writeable = faces.flags.writeable = False
     return hashlib.sha256(data).hexdigest()[:16], vertices, faces
 
 
-def _parse(path: str, data: bytes, suffix: str) -> Any:  # a trimesh.Trimesh (an untyped library)
-    import trimesh  # heavy: only when a world has meshes
-
-    try:
-        mesh = trimesh.load(io.BytesIO(data), file_type=suffix, force="mesh", process=True)
-    except Exception as err:  # a third-party parser: any failure is a bad file
-        raise MeshError(f"{path}: cannot read the mesh ({type(err).__name__}: {err})") from None
-    if not isinstance(mesh, trimesh.Trimesh) or len(mesh.faces) == 0:
-        raise MeshError(f"{path}: no triangles in the mesh")
-    return mesh
-
-
-def _check_solid(path: str, mesh: Any, vertices: FloatArray, faces: IntArray) -> None:
-    if len(faces) > MAX_FACES:
-        raise MeshError(f"{path}: {len(faces):,} triangles, a mesh obstacle has at most {MAX_FACES:,}")
-    if not np.isfinite(vertices).all():
-        raise MeshError(f"{path}: vertex coordinates must be finite")
-    if not mesh.is_watertight:
-        raise MeshError(f"{path}: not watertight (some edges do not join exactly two triangles)")
-    if not mesh.is_volume:
-        raise MeshError(f"{path}: not a closed solid (inconsistent winding or no volume)")
+def _check_solid(path: str, mesh: Any) -> None:
+    with quiet():  # trimesh's volume of a flat mesh divides by zero
+        if not mesh.is_watertight:
+            raise MeshError(f"{path}: not watertight (some edges do not join exactly two triangles)")
+        if not mesh.is_volume:
+            raise MeshError(f"{path}: not a closed solid (inconsistent winding or no volume)")
 
 
 def _cut(vertices: FloatArray, faces: IntArray, z: float) -> tuple[FloatArray, ...]:
     """Closed loops (K, 2) of the cut at height z, without repeated points (no edge of length 0)."""
     import trimesh
 
-    solid = trimesh.Trimesh(vertices=vertices, faces=faces, process=False)
-    section = solid.section(plane_origin=[0.0, 0.0, z], plane_normal=[0.0, 0.0, 1.0])
+    with quiet():
+        solid = trimesh.Trimesh(vertices=vertices, faces=faces, process=False)
+        section = solid.section(plane_origin=[0.0, 0.0, z], plane_normal=[0.0, 0.0, 1.0])
     if section is None:
         return ()
     loops = []
