@@ -369,3 +369,38 @@ def test_a_too_thin_world_mesh_says_so_with_its_size(tmp_path, capfd, size):
     world = _mesh_world(tmp_path, "thin.obj", _box_obj(size))
     line = bad(["world", "check", world], capfd, mention="too thin")
     assert "at least 0.005 m" in line and "does not reach" not in line, line
+
+
+# ---- a task's start: the tricycle's whole footprint clear ---------------------------------
+
+def _start_world(tmp_path, obstacle: str, start: str, walls: bool = False) -> Path:
+    path = tmp_path / "start.toml"
+    path.write_text(f'name = "start"\narena = [4.0, 3.0]\nwalls = {str(walls).lower()}\n\n{obstacle}\n\n'
+                    f"[[task]]\nstart = {start}\ngoal = [3.5, 2.5]\n")
+    return path
+
+
+BOX_AHEAD = "[[box]]\ncenter = [1.57, 1.5]\nsize = [0.4, 0.4, 0.8]"  # its edge 0.37 m east of x = 1
+
+
+@pytest.mark.parametrize(("obstacle", "start", "names"), [
+    (BOX_AHEAD, "[1.0, 1.5, 0]", "box[0]"),
+    ("[[cylinder]]\ncenter = [1.57, 1.5]\nradius = 0.2\nheight = 0.8", "[1.0, 1.5, 0]", "cylinder[0]"),
+    (BOX_AHEAD, "[2.14, 1.5, 180]", "box[0]"),
+    (BOX_AHEAD, "[1.57, 0.93, 90]", "box[0]"),
+])
+def test_a_start_whose_footprint_meets_an_object_is_refused_naming_it(tmp_path, capfd, obstacle, start, names):
+    world = _start_world(tmp_path, obstacle, start)
+    line = bad(["world", "check", world], capfd, mention="task[0].start: the tricycle's footprint")
+    assert line.endswith(f"meets {names}") and "0.53 m x 0.46 m" in line, line
+    bad(["run", world, "--json"], capfd, mention="task[0].start")
+
+
+def test_a_start_facing_a_wall_is_refused_naming_the_wall(tmp_path, capfd):
+    world = _start_world(tmp_path, BOX_AHEAD, "[0.37, 0.5, 180]", walls=True)
+    bad(["world", "check", world], capfd, mention="meets the wall at x = 0")
+
+
+def test_a_start_with_the_box_behind_it_is_accepted(tmp_path, capfd):
+    world = _start_world(tmp_path, BOX_AHEAD, "[1.0, 1.5, 180]")
+    assert cli(["world", "check", world]) == 0, capfd.readouterr().err

@@ -30,6 +30,7 @@ from bulletnav.core.geometry import (
 from bulletnav.core.world import fields as rules
 from bulletnav.core.world.meshes import read_mesh_entry
 from bulletnav.core.world.model import ROBOT_CLEARANCE, Box, Cylinder, Mesh, Task, World
+from bulletnav.core.world.start_pose import footprint_problem
 from bulletnav.errors import UserError, one_line
 from bulletnav.fileio import read_input_bytes
 
@@ -265,13 +266,14 @@ def _check_tasks(rep: rules.Report, arena: tuple[float, float], walls: bool, box
         for key, xy in (("start", task.start[:2]), ("goal", task.goal)):
             if not _inside(xy, arena):
                 rep.add(f"task[{i}].{key}", f"{_pt(xy)} lies outside {where_arena}")
-            else:
-                _check_clear(rep, f"task[{i}].{key}", xy, shapes, labels)
+            elif (_check_clear(rep, f"task[{i}].{key}", xy, shapes, labels) and key == "start"
+                  and (why := footprint_problem(world, task, labels))):
+                rep.add(f"task[{i}].start", why)
 
 
 def _check_clear(rep: rules.Report, where: str, xy: tuple[float, float], shapes: Shapes2D,
-                 labels: list[str]) -> None:
-    """A start or goal keeps ROBOT_CLEARANCE from every object (and wall)."""
+                 labels: list[str]) -> bool:
+    """A start or goal keeps ROBOT_CLEARANCE from every object (and wall); False if not."""
     p = np.array([xy], float)
     with np.errstate(over="ignore", invalid="ignore"):  # far-off points before the arena check
         d = float(clearance(shapes, p)[0])
@@ -282,6 +284,8 @@ def _check_clear(rep: rules.Report, where: str, xy: tuple[float, float], shapes:
         how = "inside it" if d <= 0 else f"{d:.3f} m from its edge"
         rep.add(where, f"inside or within {ROBOT_CLEARANCE:g} m of {nearest} "
                        f"(the robot's clearance): {_pt(xy)} is {how}")
+        return False
+    return True
 
 
 def _wall_labels(arena: tuple[float, float]) -> list[str]:
