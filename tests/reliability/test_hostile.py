@@ -1,6 +1,8 @@
 """Hostile-input suite (issue 19): hypothesis mutates valid inputs of six kinds -- world
 files, URDFs, results journals, .npz datasets, weights headers and numeric CLI options --
-and feeds each to the command that reads it, in-process.
+and feeds each to the command that reads it, in-process. Issue 25 adds two more: the
+mesh files a URDF names (STL headers, floats, cuts, names) and the Gym API's arguments
+(make keywords, reset tasks, actions: the single and the vector env refuse alike).
 
 The property, for every example: the exit code is 0, 1 or 2; nothing escapes as an
 exception and no traceback reaches stderr; exit 2 is exactly one line on stderr (but
@@ -15,6 +17,7 @@ test with its command line.
 import json
 import re
 import signal
+import struct
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -475,3 +478,103 @@ def test_suite_inputs_are_valid_before_mutation(journal_text, dataset, capfd, wo
                   "--model", tmp_path / "m.safetensors", "--max-steps", "20", "--json"]):
         o = attempt(argv, capfd)
         assert o.code in (0, 1) and not o.problem, (argv, o.problem)
+
+
+# ---- URDF meshes (issue 25) ---------------------------------------------------------------
+
+FORK_BOX = '<geometry><box size="0.05 0.07 0.01"/></geometry>'
+_TETRA = np.array([[[0, 0, 0], [0.05, 0, 0], [0, 0.05, 0]], [[0, 0, 0], [0, 0.05, 0], [0, 0, 0.05]],
+                   [[0, 0, 0], [0, 0, 0.05], [0.05, 0, 0]], [[0.05, 0, 0], [0, 0, 0.05], [0, 0.05, 0]]],
+                  np.float32)
+STL = b"\0" * 80 + struct.pack("<I", 4) + b"".join(struct.pack("<12fH", 0, 0, 0, *t.ravel(), 0) for t in _TETRA)
+OBJ = "v 0 0 0\nv 0.05 0 0\nv 0 0.05 0\nv 0 0 0.05\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n"
+MESH_NAMES = ["fork.stl", "fork.obj", "fork.dae", "fork.ply", "fork", "/etc/passwd", "/dev/zero", ".",
+              "missing.stl", "package://x/fork.stl", "file://fork.stl", "fork\x1b[31m.stl", "../fork.stl"]
+COUNTS = [0, 1, 3, 5, 2**31 - 1, 2**32 - 1, 85_899_346, 85_899_347]
+
+
+def _urdf_with(filename: str) -> str:
+    at = URDF.index(FORK_BOX, URDF.index("<collision>", URDF.index('<link name="steering_fork">')))
+    return URDF[:at] + f'<geometry><mesh filename="{filename}"/></geometry>' + URDF[at + len(FORK_BOX):]
+
+
+@st.composite
+def mutated_mesh(draw) -> tuple[str, bytes]:
+    """(the mesh's name in the URDF, the bytes of fork.stl / fork.obj) with one hostile change."""
+    how = draw(st.sampled_from(("count", "wrap", "float", "cut", "bytes", "name", "obj")))
+    data = STL
+    if how == "wrap":  # 84 + 50 n wraps to the file's size in 32 bits: PyBullet segfaulted
+        data = b"\0" * 80 + struct.pack("<I", 85_899_346) + draw(st.binary(min_size=4, max_size=4))
+    elif how == "count":
+        data = STL[:80] + struct.pack("<I", draw(st.sampled_from(COUNTS))) + STL[84:]
+    elif how == "float":
+        at = 84 + 50 * draw(st.integers(0, 3)) + 12 + 4 * draw(st.integers(0, 8))
+        data = STL[:at] + struct.pack("<f", draw(st.sampled_from([np.nan, np.inf, 3e38, 0.0]))) + STL[at + 4:]
+    elif how in ("cut", "bytes"):
+        i = draw(st.integers(0, len(STL) - 1))
+        data = STL[:i] if how == "cut" else STL[:i] + draw(st.binary(min_size=1, max_size=8)) + STL[i + 8:]
+    elif how == "obj":
+        return "fork.obj", draw(mutated_text(OBJ))
+    name = draw(st.sampled_from(MESH_NAMES)) if how == "name" else "fork.stl"
+    return name, data
+
+
+def test_hostile_urdf_meshes(tmp_path_factory, capfd):
+    outcomes = []
+
+    @SETTINGS
+    @given(mesh=mutated_mesh())
+    def example(mesh):
+        name, data = mesh
+        folder = tmp_path_factory.mktemp("mesh")
+        (folder / ("fork.obj" if name == "fork.obj" else "fork.stl")).write_bytes(data)
+        path = folder / "t.urdf"
+        path.write_text(_urdf_with(name.replace("&", "&amp;").replace("\x1b", "&#x1b;")))
+        o = attempt(["robot", "straight", "--distance", "0.3", "--speed", "0.2", "--urdf", path, "--json"],
+                    capfd)
+        printable = all(line.isprintable() for line in o.err.splitlines())
+        outcomes.append(_with_leftover(o, temp_files(folder)) if printable
+                        else Outcome(**{**o.__dict__, "crash": f"raw control characters: {o.err!r}"}))
+    example()
+    verdict("urdf mesh", outcomes)
+
+
+# ---- the Gym API (issue 25) -----------------------------------------------------------------
+
+HOSTILE_VALUES = [0, -1, 1, 2, 3, 99, -0.0, 0.2, 2.9, 1e308, float("nan"), float("inf"), True, False, "2", None,
+                  [1], np.int64(1), np.float64(0.2), np.array(1), 2**64]
+KEYWORDS = ("dt", "speed", "step", "max_steps", "task", "context")
+
+
+def _gym_raises(call) -> str:
+    """"" if call() returned, else the ValueError's message; any other exception escapes."""
+    try:
+        call()
+    except ValueError as err:
+        message = str(err)
+        assert message.split(":")[0] in ("SonarNavEnv", "reset", "step"), message
+        return message
+    return ""
+
+
+def test_hostile_gym_inputs():
+    from bulletnav.runner.gym_env import SonarNavEnv
+    from bulletnav.runner.gym_vector import SonarNavVectorEnv
+
+    single, vector = SonarNavEnv(robot="point", world="sim-1-scatter"), \
+        SonarNavVectorEnv(2, robot="point", world="sim-1-scatter")
+
+    @SETTINGS
+    @given(key=st.sampled_from(KEYWORDS), value=st.sampled_from(HOSTILE_VALUES),
+           task=st.sampled_from(HOSTILE_VALUES), action=st.sampled_from(HOSTILE_VALUES))
+    def example(key, value, task, action):
+        _gym_raises(lambda: SonarNavEnv(robot="tricycle", world="sim-1-scatter", **{key: value}).close())
+        refused = _gym_raises(lambda: single.reset(seed=0, options={"task": task}))
+        if not refused and task is not None:  # None: a task drawn at random
+            assert single._info()["task"] == single.current_task == task, task
+        single.reset(seed=0)
+        vector.reset(seed=0)
+        one = _gym_raises(lambda: single.step(action))
+        many = _gym_raises(lambda: vector.step(np.array([action, 0], dtype=object)))
+        assert one == many, (action, one, many)
+    example()
