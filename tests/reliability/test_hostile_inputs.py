@@ -289,6 +289,9 @@ def test_a_urdf_stl_that_would_crash_or_vanish_in_pybullet_is_one_line(tmp_path,
     line = bad(["robot", "straight", "--distance", "0.5", "--speed", "0.2", "--urdf", urdf], capfd,
                mention=f"{urdf}: <mesh filename='fork.stl'>")
     assert says in line, line
+    results = tmp_path / "r.jsonl"  # eval: refused up front, not 'worker process died' rows
+    assert bad(["eval", "sim-1-scatter", "--urdf", urdf, "--workers", "1", "--no-progress", "--results",
+                results], capfd) == line and not results.exists()
 
 
 @pytest.mark.parametrize(("name", "data", "says"), [
