@@ -33,7 +33,7 @@ from typing import TYPE_CHECKING, NamedTuple, cast
 
 from bulletnav.core.robot.urdf_check import check_urdf
 from bulletnav.core.robot.urdf_model import REAR_JOINTS, TRICYCLE_JOINTS
-from bulletnav.errors import UserError
+from bulletnav.errors import UserError, printable
 from bulletnav.resources import urdf_path
 from bulletnav.sim.client import pybullet_module
 
@@ -165,7 +165,7 @@ def _load_urdf(client: BulletClient, path: Path, load_path: Path, base_pos: Sequ
         said = log.read().decode("utf-8", "replace")
     if failure is not None or body is None:
         raise UserError(f"{path}: PyBullet cannot load the URDF: {_complaint(said) or failure}")
-    sys.stderr.write(said)
+    sys.stderr.write("".join(printable(line) + "\n" for line in said.splitlines()))  # it may quote the file
     return int(body)
 
 

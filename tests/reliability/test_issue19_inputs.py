@@ -389,11 +389,11 @@ def test_f05_missing_mesh_keeps_stdout_clean(tmp_path):
     assert proc.returncode == 2 and proc.stdout == "", proc.stdout
     assert "<mesh filename='meshes/deck.obj'>" in one_error_line(proc.stderr)
     (tmp_path / "meshes").mkdir()
-    (tmp_path / "meshes" / "deck.obj").write_text("not a mesh\n")  # exists: PyBullet only warns
+    (tmp_path / "meshes" / "deck.obj").write_text("not a mesh\n")  # PyBullet would only warn, and drop it
     proc = subprocess.run([BULLETNAV, *map(str, _straight(path))], capture_output=True, text=True,
-                          timeout=TIMEOUT)
-    assert proc.returncode == 0 and "b3Warning" not in proc.stdout, proc.stdout
-    assert proc.stdout.count(" m\n") == 4 and "b3Warning" in proc.stderr
+                          timeout=TIMEOUT)  # issue 25: refused before PyBullet starts
+    assert proc.returncode == 2 and proc.stdout == "" and "b3Warning" not in proc.stderr, proc.stderr
+    assert "<mesh filename='meshes/deck.obj'>: no triangles in the mesh" in one_error_line(proc.stderr)
 
 
 URDF_PHYSICS = {  # name: (old, new, what the line names)
