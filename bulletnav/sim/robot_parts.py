@@ -165,6 +165,9 @@ def _load_urdf(client: BulletClient, path: Path, load_path: Path, base_pos: Sequ
         said = log.read().decode("utf-8", "replace")
     if failure is not None or body is None:
         raise UserError(f"{path}: PyBullet cannot load the URDF: {_complaint(said) or failure}")
+    if "mesh" in said.lower():  # a backstop: urdf_meshes.py refuses what PyBullet would drop
+        client.removeBody(body)
+        raise UserError(f"{path}: PyBullet dropped a mesh: {_complaint(said)}")
     sys.stderr.write("".join(printable(line) + "\n" for line in said.splitlines()))  # it may quote the file
     return int(body)
 

@@ -407,3 +407,19 @@ def test_a_start_facing_a_wall_is_refused_naming_the_wall(tmp_path, capfd):
 def test_a_start_with_the_box_behind_it_is_accepted(tmp_path, capfd):
     world = _start_world(tmp_path, BOX_AHEAD, "[1.0, 1.5, 180]")
     assert cli(["world", "check", world]) == 0, capfd.readouterr().err
+
+
+def test_a_mesh_pybullet_drops_anyway_is_an_error_not_a_warning(tmp_path):
+    """The backstop behind urdf_meshes.py: PyBullet's 'cannot extract mesh' warning is an error
+    (an ASCII STL, which the check refuses, loaded here without the check)."""
+    from bulletnav.sim.client import connect
+    from bulletnav.sim.robot_parts import _load_urdf
+
+    urdf = _urdf_with_mesh(tmp_path, "fork.stl", b"solid x\nendsolid x\n")
+    client = connect()
+    try:
+        with pytest.raises(UserError, match=r"robot.urdf: PyBullet dropped a mesh: .*cannot extract mesh"):
+            _load_urdf(client, urdf, urdf, (0, 0, 0), (0, 0, 0, 1), 0)
+        assert client.getNumBodies() == 0
+    finally:
+        client.disconnect()
