@@ -166,8 +166,10 @@ WORLDS = st.builds(
 def test_dump_parses_back_to_the_same_world(world):
     text = dump_world(world)
     problems = text_problems(text, "rt.toml")
-    # random tasks may sit near objects, or have their goal on their start
-    assume(not any("robot's clearance" in p or "goal tolerance" in p for p in problems))
+    # random tasks may sit near objects (their start or the tricycle's footprint there),
+    # or have their goal on their start
+    assume(not any(why in p for p in problems
+                   for why in ("robot's clearance", "goal tolerance", "tricycle's footprint")))
     assert problems == []
     again = parse_world(text, "rt.toml")
     assert dump_world(again) == text and parse_world(dump_world(again), "x") == again
