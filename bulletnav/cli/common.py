@@ -36,7 +36,7 @@ from bulletnav.cli.stdio import (  # noqa: F401 (re-exported)
     stdout_to_stderr,
 )
 from bulletnav.core.params import MAX_SEED, POINT_RADIUS
-from bulletnav.errors import Terminated, UserError
+from bulletnav.errors import Terminated, UserError, one_line
 from bulletnav.fileio import (  # noqa: F401 (re-exported)
     PLOT_FORMATS,
     WRITE_ERRORS,
@@ -63,7 +63,7 @@ class ArgParser(argparse.ArgumentParser):
     """argparse with a one-line error (argparse prints usage plus a line)."""
 
     def error(self, message: str) -> None:  # type: ignore[override]
-        sys.stderr.write(f"{self.prog}: error: {message}\n")
+        sys.stderr.write(f"{self.prog}: error: {one_line(message)}\n")
         raise SystemExit(EXIT_BAD_INPUT)
 
 
@@ -92,12 +92,8 @@ def run_handler(args: argparse.Namespace) -> int:
 
 
 def _fail(message: str) -> int:
-    sys.stderr.write(f"bulletnav: error: {_one_line(message)}\n")
+    sys.stderr.write(f"bulletnav: error: {one_line(message)}\n")
     return EXIT_BAD_INPUT
-
-
-def _one_line(text: str) -> str:
-    return " ".join(text.split())
 
 
 # ---- option types that fail with a clean message ---------------------------

@@ -30,7 +30,8 @@ from bulletnav.core.geometry import (
 from bulletnav.core.world import fields as rules
 from bulletnav.core.world.meshes import mesh_bytes_problem, read_mesh_entry, triangles_problem
 from bulletnav.core.world.model import ROBOT_CLEARANCE, Box, Cylinder, Mesh, Task, World
-from bulletnav.errors import UserError
+from bulletnav.core.world.start_pose import footprint_problem
+from bulletnav.errors import UserError, one_line
 from bulletnav.fileio import read_input_bytes
 
 # [m] slack for edges and clearances: dump_world rounds to 6 decimals (1 um),
@@ -75,7 +76,7 @@ def inspect_world(path: str | Path) -> tuple[list[str], World | None]:
     source = str(path)
     text, problem = _read_text(Path(path))
     if problem:
-        return [_one_line(f"{source}: {problem}")], None
+        return [one_line(f"{source}: {problem}")], None
     return inspect_text(text, source)
 
 
@@ -88,11 +89,11 @@ def inspect_text(text: str, source: str = "<string>", folder: str | Path | None 
     try:
         doc = tomllib.loads(text)
     except tomllib.TOMLDecodeError as err:
-        return [_one_line(f"{source}: not TOML: {err}")], None
+        return [one_line(f"{source}: not TOML: {err}")], None
     except RecursionError:
         return [f"{source}: not TOML: arrays or tables nested too deeply"], None
     problems, world = _check_document(doc, source, Path(folder) if folder is not None else Path(source).parent)
-    return [_one_line(p) for p in problems], world
+    return [one_line(p) for p in problems], world
 
 
 def _read_text(path: Path) -> tuple[str, str | None]:
@@ -117,10 +118,6 @@ def _summary(problems: list[str], source: str) -> str:
     if len(problems) == 1:
         return problems[0]
     return f"{problems[0]} (and {len(problems) - 1} more; run `bulletnav world check {source}`)"
-
-
-def _one_line(text: str) -> str:
-    return " ".join(text.split())
 
 
 # ---- the document ------------------------------------------------------------
@@ -275,13 +272,14 @@ def _check_tasks(rep: rules.Report, arena: tuple[float, float], walls: bool, box
         for key, xy in (("start", task.start[:2]), ("goal", task.goal)):
             if not _inside(xy, arena):
                 rep.add(f"task[{i}].{key}", f"{_pt(xy)} lies outside {where_arena}")
-            else:
-                _check_clear(rep, f"task[{i}].{key}", xy, shapes, labels)
+            elif (_check_clear(rep, f"task[{i}].{key}", xy, shapes, labels) and key == "start"
+                  and (why := footprint_problem(world, task, labels))):
+                rep.add(f"task[{i}].start", why)
 
 
 def _check_clear(rep: rules.Report, where: str, xy: tuple[float, float], shapes: Shapes2D,
-                 labels: list[str]) -> None:
-    """A start or goal keeps ROBOT_CLEARANCE from every object (and wall)."""
+                 labels: list[str]) -> bool:
+    """A start or goal keeps ROBOT_CLEARANCE from every object (and wall); False if not."""
     p = np.array([xy], float)
     with np.errstate(over="ignore", invalid="ignore"):  # far-off points before the arena check
         d = float(clearance(shapes, p)[0])
@@ -292,6 +290,8 @@ def _check_clear(rep: rules.Report, where: str, xy: tuple[float, float], shapes:
         how = "inside it" if d <= 0 else f"{d:.3f} m from its edge"
         rep.add(where, f"inside or within {ROBOT_CLEARANCE:g} m of {nearest} "
                        f"(the robot's clearance): {_pt(xy)} is {how}")
+        return False
+    return True
 
 
 def _wall_labels(arena: tuple[float, float]) -> list[str]:
