@@ -1,7 +1,7 @@
 """One bulletnav process per results journal at a time (issue 25).
 
 A campaign holds an exclusive `fcntl.flock` (LOCK_EX | LOCK_NB) on a sibling lock
-file, `.NAME.lock` beside the journal's real path, from before the journal is read
+file, `.NAME.lock` (a hashed short name for a long NAME) beside the journal's real path, from before the journal is read
 until after its final rewrite; a second process on the same journal is refused at
 once (UserError: "F: in use by another bulletnav process (pid N)"), never made to
 wait. The lock is on a sibling because the final rewrite replaces the journal's
@@ -17,19 +17,25 @@ from __future__ import annotations
 
 import contextlib
 import fcntl
+import hashlib
 import os
 from collections.abc import Iterator
 from pathlib import Path
 
 from bulletnav.errors import UserError
 
+MAX_LOCK_NAME = 255  # [bytes] a file name on Linux file systems
 _HELD: dict[Path, list[int]] = {}  # lock file -> [its descriptor, claims]
 
 
 def lock_path(journal: str | Path) -> Path:
-    """The lock file of a journal: beside its real path, so that two names of one file share it."""
+    """The lock file of a journal: beside its real path, so that two names of one file share it;
+    `.NAME.lock`, or for a name too long for that, `.bn-<16 hex of its sha256>.lock`."""
     real = Path(journal).resolve()
-    return real.with_name(f".{real.name}.lock")
+    name = f".{real.name}.lock"
+    if len(os.fsencode(name)) > MAX_LOCK_NAME:
+        name = f".bn-{hashlib.sha256(os.fsencode(real.name)).hexdigest()[:16]}.lock"
+    return real.with_name(name)
 
 
 @contextlib.contextmanager
