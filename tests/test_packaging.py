@@ -8,6 +8,8 @@ import sys
 import tomllib
 from pathlib import Path
 
+from patience import HUNG
+
 ROOT = Path(__file__).resolve().parents[1]
 PROJECT = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]
 README = (ROOT / "README.md").read_text()
@@ -44,10 +46,10 @@ def test_makefile_installs_that_torch_first_when_asked():
     makefile = (ROOT / "Makefile").read_text()
     assert f"TORCH_SPEC := {torch_spec()}" in makefile
     plan = subprocess.run(["make", "-n", "-B", "setup", f"TORCH_INDEX={CPU_INDEX}"], cwd=ROOT,
-                          capture_output=True, text=True, check=True, timeout=60).stdout.splitlines()
+                          capture_output=True, text=True, check=True, timeout=HUNG).stdout.splitlines()
     torch = [i for i, line in enumerate(plan) if f"--index-url {CPU_INDEX}" in line]
     project = [i for i, line in enumerate(plan) if "install -q -e" in line]
     assert len(torch) == 1 and f"'{torch_spec()}'" in plan[torch[0]] and torch[0] < project[0]
     default = subprocess.run(["make", "-n", "-B", "setup"], cwd=ROOT, capture_output=True, text=True,
-                             check=True, timeout=60).stdout
+                             check=True, timeout=HUNG).stdout
     assert "--index-url" not in default

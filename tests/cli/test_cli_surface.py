@@ -14,6 +14,7 @@ import pytest
 import bulletnav
 from bulletnav.cli import build_parser
 from exit_code import cli as main
+from patience import HUNG
 
 BULLETNAV = str(Path(sys.executable).with_name("bulletnav"))
 ROOT = Path(__file__).resolve().parents[2]
@@ -37,7 +38,7 @@ def options(parser) -> set[str]:
 
 
 def test_version_is_the_packages():
-    done = subprocess.run([BULLETNAV, "--version"], capture_output=True, text=True, timeout=60)
+    done = subprocess.run([BULLETNAV, "--version"], capture_output=True, text=True, timeout=HUNG)
     version = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]["version"]
     assert done.returncode == 0 and done.stdout == f"bulletnav {version}\n" == f"bulletnav {bulletnav.__version__}\n"
 

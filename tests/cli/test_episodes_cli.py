@@ -7,6 +7,7 @@ from pathlib import Path
 import pytest
 
 from exit_code import cli as main
+from patience import HUNG
 
 BULLETNAV = str(Path(sys.executable).with_name("bulletnav"))
 
@@ -31,7 +32,7 @@ def _one_error_line(err: str) -> str:
 
 def test_run_json_is_the_only_stdout_and_success_exits_0(world):
     proc = subprocess.run([BULLETNAV, "run", world, *POINT_TEACHER,
-                           "--json"], capture_output=True, text=True, timeout=120)
+                           "--json"], capture_output=True, text=True, timeout=HUNG)
     assert proc.returncode == 0, proc.stderr
     run = json.loads(proc.stdout)  # exactly one JSON document
     assert run["outcome"] == "success" and run["world"] == "duo" and run["task"] == 0
@@ -122,7 +123,7 @@ def test_lab_writes_per_run_results_and_resumes(tmp_path):
 @pytest.mark.slow
 def test_full_lab_json(tmp_path):
     proc = subprocess.run([BULLETNAV, "lab", "--out", str(tmp_path), "--json", "--no-progress"],
-                          capture_output=True, text=True, timeout=900)
+                          capture_output=True, text=True, timeout=HUNG)
     assert proc.returncode == 0, proc.stderr
     doc = json.loads(proc.stdout)
     assert doc["runs"] == 38 and len(doc["worlds"]) == 7

@@ -7,6 +7,7 @@ from pathlib import Path
 import pytest
 
 from exit_code import cli as main
+from patience import HUNG
 
 BULLETNAV = str(Path(sys.executable).with_name("bulletnav"))
 ROW_KEYS = {"label", "runs", "success_rate", "collision_rate", "failure_rate",
@@ -20,7 +21,7 @@ RECIPES_4 = {"reactive (RPROP)": "paper", "context sensitive (RPROP)": "aggregat
 
 def test_quick_table4_json_is_pure_and_shaped():
     proc = subprocess.run([BULLETNAV, "paper", "--table", "4", "--quick", "--json", "--workers", "2",
-                           "--no-progress"], capture_output=True, text=True, timeout=300)
+                           "--no-progress"], capture_output=True, text=True, timeout=HUNG)
     assert proc.returncode == 0, proc.stderr
     doc = json.loads(proc.stdout)  # stdout is exactly one JSON document
     assert list(doc) == ["tables"] and list(doc["tables"]) == ["4"]
@@ -64,7 +65,7 @@ def test_bad_options_exit_2(argv, capfd):
 @pytest.mark.slow
 def test_quick_paper_has_all_five_tables():
     proc = subprocess.run([BULLETNAV, "paper", "--quick", "--json", "--no-progress"],
-                          capture_output=True, text=True, timeout=600)
+                          capture_output=True, text=True, timeout=HUNG)
     assert proc.returncode == 0, proc.stderr
     tables = json.loads(proc.stdout)["tables"]
     assert sorted(tables) == ["1", "2", "3", "4", "5"]

@@ -9,12 +9,13 @@ import pytest
 
 from bulletnav.cli import main
 from exit_code import cli
+from patience import HUNG
 
 BULLETNAV = str(Path(sys.executable).with_name("bulletnav"))
 
 
 def _run(*args):
-    return subprocess.run([BULLETNAV, "robot", *args], capture_output=True, text=True, timeout=120)
+    return subprocess.run([BULLETNAV, "robot", *args], capture_output=True, text=True, timeout=HUNG)
 
 
 def test_circle_json_is_one_clean_document_and_repeats():

@@ -7,6 +7,7 @@ from pathlib import Path
 import pytest
 
 from bulletnav.cli import main
+from patience import HUNG
 
 QUICK = ["--json", "--trials", "1", "--sweep-step", "1", "--gap-step", "0.1", "--seed", "3"]
 
@@ -16,7 +17,7 @@ def study(tmp_path_factory):
     out = tmp_path_factory.mktemp("study")
     script = str(Path(sys.executable).parent / "bulletnav")
     proc = subprocess.run([script, "sonar", "study", *QUICK, "--out", str(out)],
-                          capture_output=True, text=True, timeout=300)
+                          capture_output=True, text=True, timeout=HUNG)
     return proc, out
 
 

@@ -10,6 +10,7 @@ import pytest
 
 from bulletnav.cli import main
 from bulletnav.resources import worlds_dir
+from patience import HUNG
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "core" / "world"))
 from worlddocs import RULE_CASES, base_doc, to_toml  # noqa: E402
@@ -89,12 +90,12 @@ def test_json(tmp_path, capfd):
 def test_console_script_never_tracebacks(tmp_path):
     files = _mixed_files(tmp_path)
     done = subprocess.run([str(BULLETNAV), "world", "check", "--json", *files],
-                          capture_output=True, text=True, timeout=60)
+                          capture_output=True, text=True, timeout=HUNG)
     assert done.returncode == 2 and "Traceback" not in done.stderr
     assert json.loads(done.stdout)["valid"] is False
     assert len(done.stderr.splitlines()) == 7
     done = subprocess.run([str(BULLETNAV), "world", "check", files[0]],
-                          capture_output=True, text=True, timeout=60)
+                          capture_output=True, text=True, timeout=HUNG)
     assert done.returncode == 0 and done.stdout == "" and done.stderr.startswith("ok ")
 
 

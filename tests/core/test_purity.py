@@ -14,6 +14,7 @@ import sys
 from pathlib import Path
 
 import bulletnav.core
+from patience import HUNG
 
 FORBIDDEN = ("pybullet", "pybullet_utils", "pybullet_data", "torch", "rerun", "matplotlib")
 CORE_DIR = Path(bulletnav.core.__file__).resolve().parent
@@ -46,7 +47,7 @@ print(json.dumps({"modules": names, "leaked": leaked}))
 
 def test_core_imports_with_heavy_libraries_blocked():
     done = subprocess.run([sys.executable, "-c", _SCRIPT, ",".join(FORBIDDEN)],
-                          capture_output=True, text=True, timeout=120)
+                          capture_output=True, text=True, timeout=HUNG)
     assert done.returncode == 0, done.stderr
     report = json.loads(done.stdout.strip().splitlines()[-1])
     assert report["leaked"] == []

@@ -21,6 +21,7 @@ from bulletnav.core.interfaces import N_SECTORS, SECTOR_WIDTH
 from bulletnav.core.robot.kinematics import TricycleParams, sonar_xy
 from bulletnav.errors import UserError
 from bulletnav.record.episode import EpisodeRecorder, recording_id
+from patience import HUNG
 
 RERUN_CLI = Path(sys.executable).with_name("rerun")
 
@@ -71,7 +72,7 @@ def tricycle_file(tmp_path_factory, tricycle_run):
 
 def test_rrd_verify_reports_one_file(tricycle_file):
     done = subprocess.run([str(RERUN_CLI), "rrd", "verify", str(tricycle_file)],
-                          capture_output=True, text=True, timeout=120)
+                          capture_output=True, text=True, timeout=HUNG)
     assert done.returncode == 0
     assert "1 file verified" in done.stdout + done.stderr
 

@@ -10,6 +10,7 @@ import rerun as rr
 
 from bulletnav.cli import main
 from bulletnav.resources import worlds_dir
+from patience import HUNG
 
 RERUN_CLI = Path(sys.executable).with_name("rerun")
 
@@ -21,7 +22,7 @@ def test_run_records_world_robot_odometry_sonar_net(tmp_path, capfd):
     assert code in (0, 1)
     run = json.loads(capfd.readouterr().out)
     done = subprocess.run([str(RERUN_CLI), "rrd", "verify", str(out)], capture_output=True, text=True,
-                          timeout=120)
+                          timeout=HUNG)
     assert done.returncode == 0 and "1 file verified" in done.stdout + done.stderr
     chunks = list(rr.chunk.RrdReader(out).store().stream())
     paths = {c.entity_path.lstrip("/") for c in chunks}

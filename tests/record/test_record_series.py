@@ -17,6 +17,7 @@ from bulletnav.core.world.model import Box, Task, World
 from bulletnav.record.episode import EpisodeRecorder, recording_id
 from bulletnav.runner.episode import run_episode
 from bulletnav.runner.options import EpisodeOptions
+from patience import HUNG
 
 RERUN_CLI = Path(sys.executable).with_name("rerun")
 WORLD = World("slip-box", (6.0, 4.0), boxes=(Box((4.5, 3.2), (0.6, 0.4, 0.5)),),
@@ -136,7 +137,7 @@ def test_two_recordings_of_one_episode_have_equal_content_and_no_clock(tmp_path)
     assert not any("start_time" in name for names in props for name in names)  # no wall clock
     assert content(a) == content(b)
     done = subprocess.run([str(RERUN_CLI), "rrd", "compare", str(a), str(b)], capture_output=True, text=True,
-                          timeout=120)
+                          timeout=HUNG)
     assert done.returncode == 0, done.stdout + done.stderr
     # README "Recordings": rerun 0.41 stamps rows and chunks with time-based ids and the blueprint
     # with a random store id, so the bytes differ. If this starts failing, rerun allows it: update README.

@@ -19,6 +19,7 @@ from hypothesis import strategies as st
 from reliability_helpers import BULLETNAV, POINT_TEACHER, WORLD, cli, one_error_line
 
 from bulletnav.resources import models_dir, urdf_path
+from patience import HUNG
 
 UNWRITABLE = "/etc/hostname/sub"  # a path under a regular file: not even root can write it
 
@@ -270,6 +271,6 @@ def test_console_script_prints_no_traceback(tmp_path):
     bad = tmp_path / "bad.toml"
     bad.write_bytes(BAD_WORLDS["garbage"])
     proc = subprocess.run([BULLETNAV, "eval", str(bad), "--json"], capture_output=True, text=True,
-                          timeout=60)
+                          timeout=HUNG)
     assert proc.returncode == 2 and proc.stdout == ""
     assert str(bad) in one_error_line(proc.stderr)

@@ -2,7 +2,7 @@
 
 A real `bulletnav eval` (lab-1, 6 tricycle runs on 2 workers, ~4 s) in its own session,
 with its own TMPDIR, is ended mid-campaign (after its first row reached the results
-journal) by SIGKILL, SIGTERM, SIGINT or a crash (SIGSEGV). Within 5 s no process of its
+journal) by SIGKILL, SIGTERM, SIGINT or a crash (SIGSEGV). Within GRACE no process of its
 session is left (forkserver, resource tracker and workers included), the caller's
 stdout and stderr reach EOF (nobody holds them open), and no temporary folder is left;
 SIGTERM and SIGINT are one line and exit 143 / 130. The resume of a killed or
@@ -26,13 +26,20 @@ from bulletnav.runner import pool
 LAB1 = str(worlds_dir() / "lab-1-scattered.toml")
 # per episode (--batch off): the batched path can finish all six runs before a signal lands
 ARGV = [BULLETNAV, "eval", LAB1, "--workers", "2", "--batch", "off", "--no-progress", "--json"]
-GRACE = 5.0  # [s] for every process of the campaign to end, counted from the signal
+# [s] for every process of the campaign to end, counted from the signal. Measured: about
+# 0.5 s on a quiet machine; at load average 12-14 on 2 cores (2 spinners and the team's
+# tests) the last process went 0.8-1.2 s after SIGKILL, 1.9-3.0 s after SIGINT or SIGTERM
+# (the parent's clean-up), which the old bound of 5 s let flake. 10 times the worst.
+GRACE = 30.0
+# [s] an eval that has not written its first row (or ended) by then has hung; it is an
+# event waited for, not a bound (first row after 20-25 s at load 14, 2 s quiet)
+HUNG = 600.0
 
 
 @pytest.fixture(scope="module")
 def clean_doc():
     """The document of the uninterrupted eval."""
-    done = subprocess.run(ARGV, capture_output=True, text=True, timeout=120)
+    done = subprocess.run(ARGV, capture_output=True, text=True, timeout=HUNG)
     assert done.returncode == 0, done.stderr
     return done.stdout
 
@@ -46,8 +53,9 @@ def _start(tmp_path: Path, results: Path) -> subprocess.Popen:
 
 
 def _wait_for_rows(results: Path, proc: subprocess.Popen, rows: int = 1) -> None:
-    """Until the journal holds its header and `rows` rows (the campaign is under way)."""
-    deadline = time.monotonic() + 60
+    """Until the journal holds its header and `rows` rows: the campaign is under way, its
+    handlers installed, so the signal lands mid-campaign (an event, not a sleep)."""
+    deadline = time.monotonic() + HUNG
     while time.monotonic() < deadline and proc.poll() is None:
         if results.exists() and results.read_text().count("\n") >= 1 + rows:
             return
@@ -93,12 +101,13 @@ def _journal_intact(results: Path) -> list[dict]:
 
 def _resume(results: Path, clean: str, tmp_path: Path) -> None:
     done = subprocess.run([*ARGV, "--results", str(results)], capture_output=True, text=True,
-                          timeout=120, env={**os.environ, "TMPDIR": str(tmp_path / "tmp")})
+                          timeout=HUNG, env={**os.environ, "TMPDIR": str(tmp_path / "tmp")})
     assert done.returncode == 0, done.stderr
     assert done.stdout == clean  # the same document as the uninterrupted eval
     assert [r["task"] for r in _journal_intact(results)] == list(range(6))
 
 
+@pytest.mark.timing
 def test_f15_parent_sigkill_workers_die(tmp_path, clean_doc):
     results = tmp_path / "r.jsonl"
     proc = _start(tmp_path, results)
@@ -112,6 +121,7 @@ def test_f15_parent_sigkill_workers_die(tmp_path, clean_doc):
     _resume(results, clean_doc, tmp_path)
 
 
+@pytest.mark.timing
 def test_f15_parent_sigterm_exits_143_and_resumes(tmp_path, clean_doc):
     results = tmp_path / "r.jsonl"
     proc = _start(tmp_path, results)
@@ -125,6 +135,7 @@ def test_f15_parent_sigterm_exits_143_and_resumes(tmp_path, clean_doc):
     _resume(results, clean_doc, tmp_path)  # left to finish the queued runs first
 
 
+@pytest.mark.timing
 def test_f15_parent_sigint_exits_130(tmp_path):
     results = tmp_path / "r.jsonl"
     proc = _start(tmp_path, results)
@@ -136,6 +147,7 @@ def test_f15_parent_sigint_exits_130(tmp_path):
     assert 0 < len(_journal_intact(results)) < 6
 
 
+@pytest.mark.timing
 def test_f15_parent_crash_workers_die(tmp_path):
     """A crash of the parent (SIGSEGV: no Python clean-up at all) is a SIGKILL to the workers."""
     results = tmp_path / "r.jsonl"
@@ -153,7 +165,7 @@ import os, sys, time
 from bulletnav.runner import pool
 with pool.scratch() as shared:
     print(shared.folder, flush=True)
-    time.sleep(60)
+    time.sleep(60)  # alive (its lock held) until the test kills it, after this line (an event)
 """
 
 

@@ -12,12 +12,20 @@ from bulletnav.runner import dask_backend
 from bulletnav.runner.campaign import run_campaign
 from bulletnav.runner.jobs import jobs_for
 from bulletnav.runner.options import EpisodeOptions
+from patience import DASK_PATIENT, HUNG
 
 distributed = pytest.importorskip("distributed")
 
 TRIO = World("trio", (4.0, 3.0), boxes=(Box((2.0, 1.5), (0.4, 0.8, 0.6)),),
              tasks=(Task((0.5, 1.5, 0.0), (3.5, 1.6)), Task((0.5, 0.6, 0.0), (3.5, 2.4)),
                     Task((0.6, 2.5, 0.0), (3.4, 0.5))))
+
+
+@pytest.fixture(autouse=True)
+def patient_connect(monkeypatch):
+    """The clusters here are on this host: a slow connection is a loaded host, not a lost
+    network, so the default --connect-timeout (5 s) is HUNG (the tests of the timeout set 1 s)."""
+    monkeypatch.setattr(dask_backend, "CONNECT_TIMEOUT", HUNG)
 
 
 @pytest.fixture(scope="module")
@@ -119,13 +127,14 @@ def killing_job(job):
     return run_job(job)
 
 
-def test_dead_dask_worker_is_an_error_row_others_kept():
+@pytest.mark.timing
+def test_dead_dask_worker_is_an_error_row_others_kept(monkeypatch):
     """With allowed-failures 0 dask gives up on the first death (KilledWorker) and blames
     every job on that worker; re-run alone, only the killer dies again: its row is 'worker
     process died' with world, task and seed, the others are the local pool's rows."""
     import dask
     jobs = jobs_for([TRIO], EpisodeOptions(navigator="teacher", robot="point", sonar="ideal", seed=2))
-    with dask.config.set({"distributed.scheduler.allowed-failures": 0}), \
+    with dask.config.set({**DASK_PATIENT, "distributed.scheduler.allowed-failures": 0}), \
             distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=True,
                                      dashboard_address=":0", protocol="tcp", host="127.0.0.1") as cl:
             rows = run_campaign(jobs, progress=False, scheduler=cl.scheduler_address, fn=killing_job)

@@ -15,6 +15,7 @@ from reliability_helpers import BULLETNAV, cli
 
 from bulletnav.cli.episodes import NAV_CHOICES
 from bulletnav.navigators.registry import navigator_names
+from patience import HUNG
 
 STEPS = ["--max-steps", "20", "--seed", "4", "--task", "1"]
 
@@ -49,7 +50,7 @@ def test_run_twice_same_bytes(nav, robot, dyn, world, capfd):
 
 def test_run_in_a_fresh_process_same_bytes(world, capfd):
     args = ["run", world, "--navigator", "context", "--dynamics", "bullet", *STEPS, "--json"]
-    proc = subprocess.run([BULLETNAV, *args], capture_output=True, text=True, timeout=120)
+    proc = subprocess.run([BULLETNAV, *args], capture_output=True, text=True, timeout=HUNG)
     assert proc.returncode in (0, 1), proc.stderr
     assert proc.stdout == _run_json(world, "context", "tricycle", "bullet", capfd)
 

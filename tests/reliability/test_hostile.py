@@ -28,8 +28,11 @@ from reliability_helpers import POINT_TEACHER, WORLD, cli
 from bulletnav.resources import models_dir, urdf_path
 from bulletnav.runner.journal import HEADER_LINE, read_journal
 
-HANG = 30.0  # [s] the property's bound
-OPEN_HANG = 3.0  # [s] for an example that a Bounds item of the other branch is to reject
+# [s] the property's bound: what it catches is work of hours (a huge --epochs); examples
+# are in-process and each takes well under a second quiet, a few at load average 14 on
+# 2 cores (issue 24: 30 s was no margin beside a `nice`d run under that load)
+HANG = 120.0
+OPEN_HANG = 30.0  # [s] for an example that a Bounds item rejects before any work (ms)
 EXAMPLES = 50
 SETTINGS = settings(max_examples=EXAMPLES, deadline=None, derandomize=True, database=None,
                     suppress_health_check=list(HealthCheck))

@@ -20,8 +20,9 @@ from reliability_helpers import BULLETNAV, POINT_TEACHER, WORLD, cli, one_error_
 from bulletnav.core.robot.urdf_check import check_urdf, urdf_problems
 from bulletnav.fileio import MAX_INPUT_BYTES
 from bulletnav.resources import models_dir, urdf_path
+from patience import HUNG
 
-TIMEOUT = 60  # [s] a subprocess that takes longer than this has hung
+TIMEOUT = HUNG  # [s] a subprocess that takes longer than this has hung (tests/patience.py)
 
 
 def bad(argv, capfd, *leftovers, mention=None) -> str:
@@ -89,7 +90,7 @@ def test_f03_fifo_does_not_hang(tmp_path):
     fifo = tmp_path / "pipe.toml"
     os.mkfifo(fifo)
     for argv in _readers(tmp_path, fifo):
-        line = bad_process(argv, tmp_path / "w.png", tmp_path / "n.safetensors", timeout=30)
+        line = bad_process(argv, tmp_path / "w.png", tmp_path / "n.safetensors", timeout=HUNG)
         assert str(fifo) in line, line
 
 

@@ -16,6 +16,7 @@ from bulletnav.core.world.model import Box, Task, World
 from bulletnav.runner import gym_render
 from bulletnav.runner.gym_env import ENV_ID, SonarNavEnv
 from bulletnav.runner.gym_render import FrameGeometry, sector_arcs
+from patience import HUNG
 
 CORRIDOR = World("gym-box", (5.0, 4.0), boxes=(Box((2.5, 2.0), (0.6, 1.6, 0.6)),),
                  tasks=(Task((0.7, 2.0, 0.0), (4.3, 2.0)),))
@@ -82,19 +83,23 @@ def test_env_checker_render_check_passes():
     env.close()
 
 
+@pytest.mark.timing
 def test_point_robot_renders_at_least_30_frames_per_second():
-    """Step and render together, best of three rounds of 30 frames (the machine is shared)."""
+    """Step and render together, best of three rounds of 30 frames, by this process's CPU
+    time (PyBullet DIRECT runs in it): the cost of a frame, not how busy the machine is. At
+    load average 12 on 2 cores with 2 spinners: 190-550 frames per CPU second, but 16-44
+    per wall-clock second, which made a wall-clock bound of 30 flake."""
     env = SonarNavEnv(robot="point", render_mode="rgb_array")
     env.reset(seed=2)
     rates = []
     for _ in range(3):
-        start = time.perf_counter()
+        start = time.process_time()
         for _ in range(30):
             _, _, term, trunc, _ = env.step(env.action_space.sample())
             env.render()
             if term or trunc:
                 env.reset()
-        rates.append(30 / (time.perf_counter() - start))
+        rates.append(30 / (time.process_time() - start))
     assert max(rates) >= 30, rates
     env.close()
 
@@ -123,7 +128,7 @@ def test_record_video_writes_a_file(tmp_path):
 
 
 def _python(code: str) -> str:
-    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120, check=True)
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=HUNG, check=True)
     return done.stdout.strip()
 
 

@@ -16,6 +16,7 @@ from bulletnav.runner.rig import RigConfig, build_rig
 from bulletnav.sim.robot_parts import joint_infos
 from bulletnav.studies.lab import run_lab
 from exit_code import cli as main
+from patience import HUNG
 
 BULLETNAV = str(Path(sys.executable).with_name("bulletnav"))
 DUO = Path(__file__).resolve().parents[1] / "fixtures" / "duo.toml"
@@ -74,7 +75,7 @@ def test_a_bad_urdf_is_one_line_and_exit_2_before_anything_runs(command, tmp_pat
     out = tmp_path / "labout"
     extra = ["--out", str(out)] if command == ["lab"] else []
     proc = subprocess.run([BULLETNAV, *command, "--urdf", str(bad), *extra], capture_output=True, text=True,
-                          timeout=120)
+                          timeout=HUNG)
     lines = [line for line in proc.stderr.splitlines() if line.strip()]
     assert proc.returncode == 2 and len(lines) == 1 and str(bad) in lines[0] and "mass" in lines[0], proc.stderr
     assert "pybullet build time" not in proc.stdout + proc.stderr and not out.exists()

@@ -10,6 +10,7 @@ from bulletnav.core.robot.kinematics import FROM_URDF, TricycleParams
 from bulletnav.core.robot.urdf_model import tricycle_values
 from bulletnav.errors import UserError
 from bulletnav.resources import urdf_path
+from patience import HUNG
 
 SHIPPED = urdf_path().read_text()
 # the numbers TricycleParams held before the URDF became their source (byte-identical results)
@@ -110,6 +111,6 @@ def test_core_imports_yourdfpy_only_when_a_robot_is_read():
               "bulletnav.runner.options; before = 'yourdfpy' in sys.modules or 'trimesh' in sys.modules; "
               "from bulletnav.core.robot.kinematics import TricycleParams; TricycleParams(); "
               "print(json.dumps([before, 'yourdfpy' in sys.modules]))")
-    done = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=120)
+    done = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=HUNG)
     assert done.returncode == 0, done.stderr
     assert json.loads(done.stdout) == [False, True]

@@ -9,13 +9,14 @@ from pathlib import Path
 from oracle_worlds import partition, toml
 
 from bulletnav.studies.lab import run_lab
+from patience import HUNG
 
 BULLETNAV = str(Path(sys.executable).with_name("bulletnav"))
 NOISE = ("nanobind", "leaked", "Warning:", "Error:", "RandomNumbers", "ompl")
 
 
 def _bulletnav(*argv: str) -> subprocess.CompletedProcess:
-    return subprocess.run([BULLETNAV, *argv], capture_output=True, text=True, timeout=600)
+    return subprocess.run([BULLETNAV, *argv], capture_output=True, text=True, timeout=HUNG)
 
 
 def _clean(stderr: str) -> None:
