@@ -1,6 +1,7 @@
 # Two commands do all the set-up on a fresh clone (see README):
 #   make lab    creates .venv, installs bulletnav, runs the laboratory experiment
 #   make test   creates .venv, installs bulletnav with test tools, runs ruff, mypy and the suite
+#   make test-load  the tests marked timing again, with two busy processes spinning on the cores
 PYTHON ?= python3
 VENV ?= .venv
 BIN := $(VENV)/bin
@@ -11,7 +12,7 @@ BIN := $(VENV)/bin
 TORCH_INDEX ?=
 TORCH_SPEC := torch>=2.2,<2.14
 
-.PHONY: setup lab lint test test-all bench
+.PHONY: setup lab lint test test-load test-all bench
 
 $(BIN)/bulletnav: pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -31,6 +32,15 @@ lint: setup
 
 test: lint
 	$(BIN)/python -m pytest -q -p no:cacheprovider
+
+# test-load: every time bound and signal race (marker timing) must hold on a busy machine,
+# so two spinners take the two cores of CI while they run (a couple of minutes); the trap
+# ends them (by pid) however pytest ends.
+SPINNERS ?= 2
+test-load: setup
+	@bash -c 'pids=""; for i in $$(seq $(SPINNERS)); do $(BIN)/python -c "while True: pass" & pids="$$pids $$!"; done; \
+		trap "kill $$pids" EXIT; \
+		$(BIN)/python -m pytest -q -p no:cacheprovider -m "timing and not slow"'
 
 test-all: setup
 	$(BIN)/python -m pytest -q -p no:cacheprovider -m ''
