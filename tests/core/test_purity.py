@@ -18,6 +18,7 @@ import sys
 from pathlib import Path
 
 import bulletnav.core
+from patience import HUNG
 
 # What core may import beyond the standard library, and why. None of them brings a
 # simulator, a GPU framework, a viewer or a plotting backend; the last three are
@@ -89,7 +90,7 @@ print(json.dumps({"modules": names, "leaked": leaked}))
 
 def test_core_imports_with_heavy_libraries_blocked():
     done = subprocess.run([sys.executable, "-c", _SCRIPT, ",".join(FORBIDDEN)],
-                          capture_output=True, text=True, timeout=120)
+                          capture_output=True, text=True, timeout=HUNG)
     assert done.returncode == 0, done.stderr
     report = json.loads(done.stdout.strip().splitlines()[-1])
     assert report["leaked"] == []
