@@ -39,8 +39,10 @@ from bulletnav.core.robot.kinematics import TricycleParams
 from bulletnav.core.sonar.model import MAX_MULTIPATH
 from bulletnav.core.world.loader import load_world
 from bulletnav.errors import UserError
+from bulletnav.navigators.plugins import GROUP
 from bulletnav.navigators.registry import (
     build_navigator,
+    is_builtin,
     label,
     loads_weights,
     navigator_names,
@@ -62,17 +64,36 @@ WORLD_HELP = "a world file (.toml), or the name of a shipped world such as lab-1
 NAVIGATOR_NOTE = "".join(f"; {label(n)}: plans on the world's true map and follows the true pose"
                          for n in NAVIGATORS if n not in navigator_names(privileged=False))
 LAB_NAVIGATORS = navigator_names("tricycle", first="context")  # the lab drives the tricycle
-NAV_CHOICES = {"navigator": NAVIGATORS, "robot": ROBOTS, "dynamics": DYNAMICS, "sonar": SONARS, "pose": POSES}
+NAV_CHOICES = {"robot": ROBOTS, "dynamics": DYNAMICS, "sonar": SONARS, "pose": POSES}
+
+
+def add_navigator(parser: argparse.ArgumentParser, names: tuple[str, ...], default: str, note: str = "") -> None:
+    """--navigator NAME: a built-in among `names`, or one from outside (navigators/plugins.py),
+    checked by check_navigator in the handler (its module is imported only then)."""
+    parser.add_argument("--navigator", default=default, metavar="NAME",
+                        help=f"one of {', '.join(names)} (default {default}{note}); or your own: "
+                             f"module:Class importable from PYTHONPATH, or the name of an installed "
+                             f"{GROUP} entry point (docs/spec.md 5.5)")
+
+
+def check_navigator(name: str, robot: str, names: tuple[str, ...]) -> None:
+    """UserError unless `name` is a built-in among `names` or a navigator from outside that
+    resolves and drives `robot` (one line, before PyBullet starts)."""
+    if is_builtin(name) and name not in names:
+        raise UserError(f"--navigator {name}: must be one of {', '.join(names)}, or module:Class")
+    try:
+        EpisodeOptions(navigator=name, robot=robot)
+    except ValueError as err:
+        raise UserError(str(err)) from None
 
 
 def add_nav_options(parser: argparse.ArgumentParser) -> None:
     """NAV-OPTIONS of docs/spec.md §2.4, plus the step budget and control period."""
-    defaults = {"navigator": "context", "robot": "tricycle", "dynamics": "bullet",
-                "sonar": "realistic", "pose": None}
+    defaults = {"robot": "tricycle", "dynamics": "bullet", "sonar": "realistic", "pose": None}
+    add_navigator(parser, NAVIGATORS, "context", NAVIGATOR_NOTE)
     for name, choices in NAV_CHOICES.items():
         parser.add_argument(f"--{name}", choices=choices, default=defaults[name],
-                            help=f"default {defaults[name] or 'odometry for the tricycle, truth for the point robot'}"
-                            + (NAVIGATOR_NOTE if name == "navigator" else ""))
+                            help=f"default {defaults[name] or 'odometry for the tricycle, truth for the point robot'}")
     parser.add_argument("--model", metavar="FILE", default="",
                         help="weights file (default: the shipped ones for navigator and robot)")
     add_variant(parser)
@@ -127,8 +148,7 @@ def register(sub) -> None:
     lab = sub.add_parser("lab", help="the paper's laboratory experiment (section 6), headless")
     lab.add_argument("--out", metavar="DIR", default="out/lab",
                      help="folder for per-run results and the summary (default out/lab)")
-    lab.add_argument("--navigator", choices=LAB_NAVIGATORS, default="context",
-                     help="the tricycle's navigator (default context: the shipped 36-18-7 net)" + NAVIGATOR_NOTE)
+    add_navigator(lab, LAB_NAVIGATORS, "context", ": the shipped 36-18-7 net, on the tricycle" + NAVIGATOR_NOTE)
     lab.add_argument("--model", metavar="FILE", default="", help="tricycle weights (default shipped)")
     _add_fresh(lab, f"--out's {RESULTS_NAME}")
     add_urdf(lab)
@@ -341,6 +361,7 @@ def _lab(args) -> int:
     check_journal(journal, "--out")
     if args.record_dir:
         planned_dir(args.record_dir, "--record-dir")
+    check_navigator(args.navigator, "tricycle", LAB_NAVIGATORS)
     check_model_option(args.model, args.navigator)
     if args.model and args.recipe != DEFAULT_RECIPE:
         raise UserError(f"--recipe {args.recipe}: picks a shipped net; --model names another file")

@@ -23,7 +23,7 @@ from bulletnav.cli.common import (
     plot_path,
     positive_float,
 )
-from bulletnav.cli.episodes import check_model, check_model_option, load_worlds
+from bulletnav.cli.episodes import add_navigator, check_model, check_model_option, check_navigator, load_worlds
 from bulletnav.core.geometry import Shapes2D, clearance
 from bulletnav.errors import UserError
 from bulletnav.navigators.registry import navigator_names
@@ -40,7 +40,7 @@ def register(sub) -> None:
                    help="goal position [m]")
     p.add_argument("--start", nargs=2, type=finite_float, metavar=("X", "Y"), default=None,
                    help="where the robot comes from (heading at each cell); default task 0's start")
-    p.add_argument("--navigator", choices=NAVIGATORS, default="reactive", help="default reactive")
+    add_navigator(p, NAVIGATORS, "reactive")
     p.add_argument("--robot", choices=("point",), default="point",
                    help="the flow is drawn for the omnidirectional point robot (default point)")
     p.add_argument("--model", metavar="FILE", default="", help="weights for a net navigator")
@@ -67,6 +67,7 @@ def _flow(args) -> int:
     _inside(world, args.goal, "--goal", args.point_radius)
     if args.start is not None:
         _inside(world, args.start, "--start", args.point_radius)
+    check_navigator(args.navigator, "point", NAVIGATORS)
     check_model_option(args.model, args.navigator)
     check_model(EpisodeOptions(navigator=args.navigator, robot="point", model=args.model))
     out, fmt = plot_path(args.out, "--out")

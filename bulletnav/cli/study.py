@@ -27,7 +27,7 @@ from bulletnav.cli.common import (
     scheduler_from,
     worker_count,
 )
-from bulletnav.cli.episodes import NAVIGATOR_NOTE, output_dir, planned_dir
+from bulletnav.cli.episodes import NAVIGATOR_NOTE, add_navigator, check_navigator, output_dir, planned_dir
 from bulletnav.fileio import dumps_json
 from bulletnav.navigators.registry import navigator_names
 from bulletnav.studies.surfaces import BASE, markdown, run_study
@@ -46,8 +46,7 @@ def register(sub) -> None:
     p.add_argument("--quick", action="store_true", help="reduced: first lab world, 2 tasks (for CI)")
     p.add_argument("--workers", type=worker_count, default=None, metavar="N",
                    help="worker processes (default: all cores)")
-    p.add_argument("--navigator", choices=STUDY_NAVIGATORS, default="context",
-                   help="tricycle navigator (default context: the shipped 36-18-7 net)" + NAVIGATOR_NOTE)
+    add_navigator(p, STUDY_NAVIGATORS, "context", ": the shipped 36-18-7 net, on the tricycle" + NAVIGATOR_NOTE)
     p.add_argument("--dynamics", choices=("kinematic", "bullet"), default="kinematic",
                    help="tricycle dynamics (default kinematic: only the sonar differs between conditions)")
     p.add_argument("--no-progress", action="store_true", help="no progress bar on stderr")
@@ -61,6 +60,7 @@ def register(sub) -> None:
 def _surfaces(args) -> int:
 
     from bulletnav.plots.surfaces import render_rates, render_sweeps
+    check_navigator(args.navigator, "tricycle", STUDY_NAVIGATORS)
     check_journal(planned_dir(args.out, "--out") / "results.jsonl", "--out")
     base = replace(BASE, navigator=args.navigator, dynamics=args.dynamics, seed=args.seed)
     with scheduler_from(args) as scheduler:  # connected before the folder is made

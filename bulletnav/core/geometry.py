@@ -177,6 +177,21 @@ def clearance(shapes: Shapes2D, points: npt.ArrayLike) -> FloatArray:
     return nearest
 
 
+def nearest_shape(shapes: Shapes2D, points: npt.ArrayLike) -> tuple[str, int] | None:
+    """The shape nearest to any of the points, as ("box" | "cylinder" | "mesh", its index in
+    shapes); None when there is none. Ties go to the first (boxes, then cylinders, meshes)."""
+    p = np.asarray(points, float).reshape(-1, 2)
+    best: tuple[float, str, int] | None = None
+    for kind, d in (("box", distance_to_boxes(shapes, p)), ("cylinder", distance_to_cylinders(shapes, p)),
+                    ("mesh", distance_to_polygons(shapes, p))):
+        if d.size:
+            per_shape = d.min(axis=0)
+            j = int(per_shape.argmin())
+            if best is None or per_shape[j] < best[0]:
+                best = (float(per_shape[j]), kind, j)
+    return None if best is None else (best[1], best[2])
+
+
 def rect_corners(pose: Pose2, length: float, width: float, forward_offset: float = 0.0) -> FloatArray:
     """Corners (4, 2) of a rectangle length x width [m] whose centre sits
     forward_offset [m] ahead of the pose along its heading."""

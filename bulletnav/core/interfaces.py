@@ -83,6 +83,7 @@ class StepRecord:
     rays: SonarRays | None = None
     event: str = ""  # "", "collision", "goal", "failure"
     ghost: BoolArray | None = None  # (24,) bool: the sector's range is a ghost (over a mirror)
+    hit: str | None = None  # event "collision": the object touched ("box[2]", "wall", "mesh[0]")
 
 
 # ---- sector conventions shared by sonar, representations, teachers and nets ----

@@ -9,6 +9,9 @@ CLI and flow; build_navigator() is the one factory, from EpisodeOptions.
 A privileged navigator (navigators/base.py: the oracle, which plans on the true
 map) is labelled so wherever navigators are named (label()), and left out of
 the flow, whose cells have no episode to grant it the map.
+A name that is no registered one is a navigator from outside (navigators/plugins.py:
+`module:Class`, or an installed entry point), registered on first use in this process
+(a worker resolves the same spec string itself) and never listed among the choices.
 """
 from __future__ import annotations
 
@@ -17,7 +20,8 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any, Protocol
 
-from bulletnav.core.params import ROBOT_KINDS
+from bulletnav.core.params import CONTEXT_STEP, ROBOT_KINDS
+from bulletnav.navigators import plugins
 from bulletnav.navigators.base import Navigator, is_privileged
 
 FROM_OPTIONS = ("robot_kind", "step", "speed", "model", "variant", "urdf", "sonar")  # keywords a constructor may take
@@ -100,12 +104,56 @@ def registrations() -> tuple[Registration, ...]:
     return tuple(_REGISTRY.values())
 
 
+_EXTERNAL: dict[str, dict[str, Registration]] = {}  # spec or entry-point name -> robot kind -> reg
+
+
 def registration(name: str, robot: str) -> Registration:
     """The registration of navigator `name` for a robot kind; ValueError when there is none."""
+    reg = _REGISTRY.get((name, robot)) or external(name).get(robot)
+    if reg is None:
+        raise ValueError(f"no navigator {name!r} for the {robot} robot")
+    return reg
+
+
+def is_builtin(name: str) -> bool:
+    """Is `name` one of bulletnav's own navigators (registered with @register_navigator)?"""
+    return any(n == name for n, _ in _REGISTRY)
+
+
+def external(name: str) -> dict[str, Registration]:
+    """The registrations of a navigator from outside (plugins.py), {} for a built-in name;
+    ValueError naming --navigator when `name` is neither a built-in, a spec nor an entry point."""
+    if is_builtin(name):
+        return {}
+    if name not in _EXTERNAL:
+        spec = name if plugins.is_spec(name) else plugins.entry_point_spec(name)
+        if spec is None:
+            raise ValueError(f"--navigator: must be one of {', '.join(navigator_names(first='context'))}, "
+                             f"a module:Class or an installed {plugins.GROUP} entry point, got {name!r}")
+        _EXTERNAL[name] = _external_registrations(name, plugins.load_class(spec))
+    return _EXTERNAL[name]
+
+
+def adopt(cls: type) -> str:
+    """Register a user's class (the Python API's navigator object) under its module:Class
+    spec without importing anything; the spec is what the run JSON names."""
+    spec = plugins.spec_of(cls)
+    if spec not in _EXTERNAL or _EXTERNAL[spec][next(iter(_EXTERNAL[spec]))].cls is not cls:
+        _EXTERNAL[spec] = _external_registrations(spec, cls)
+    return spec
+
+
+def _external_registrations(name: str, cls: type) -> dict[str, Registration]:
+    """A class from outside drives the kinds in its `robots` (or its class-level `robot_kind`),
+    else both; its constructor takes whichever FROM_OPTIONS keywords it names."""
+    kinds = getattr(cls, "robots", None) or getattr(cls, "robot_kind", None) or ROBOT_KINDS
+    kinds = (kinds,) if isinstance(kinds, str) else tuple(kinds)
     try:
-        return _REGISTRY[(name, robot)]
-    except KeyError:
-        raise ValueError(f"no navigator {name!r} for the {robot} robot") from None
+        params = inspect.signature(cls).parameters
+        takes = tuple(k for k in FROM_OPTIONS if k in params)
+        return {kind: Registration(name, kind, cls, takes) for kind in kinds}
+    except (TypeError, ValueError) as err:
+        raise ValueError(f"--navigator {name}: {err}") from None
 
 
 def navigator_names(robot: str | None = None, first: str | None = None,
@@ -133,14 +181,14 @@ def label(name: str) -> str:
     """How tables and help name navigator `name`: its class's `label` if it has one, else
     the name ("occupancy grid (model-based)", "context"); a privileged one says so:
     "oracle (privileged: true map)"."""
-    regs = [reg for (n, _), reg in _REGISTRY.items() if n == name]
+    regs = [reg for (n, _), reg in _REGISTRY.items() if n == name] or list(external(name).values())
     base = next((str(reg.cls.label) for reg in regs if hasattr(reg.cls, "label")), name)
     return f"{base} ({PRIVILEGED_NOTE})" if any(reg.privileged for reg in regs) else base
 
 
 def point_step(name: str) -> float:
     """[m] The point robot's step under navigator `name` when none is asked for."""
-    return registration(name, "point").point_step
+    return registration(name, "point").point_step or (0.0 if is_builtin(name) else CONTEXT_STEP)
 
 
 def loads_weights(name: str, robot: str) -> bool:

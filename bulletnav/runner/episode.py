@@ -26,6 +26,7 @@ import functools
 import hashlib
 import math
 import os
+from collections.abc import Iterator
 from dataclasses import dataclass, field
 from typing import cast
 
@@ -44,7 +45,7 @@ from bulletnav.nets.weights import shipped_path
 from bulletnav.runner.options import EpisodeOptions
 from bulletnav.runner.rig import Rig, episode_rig
 
-__all__ = ["EpisodeOptions", "EpisodeResult", "run_episode", "episode_seed", "run_document"]
+__all__ = ["EpisodeOptions", "EpisodeResult", "run_episode", "episode_steps", "episode_seed", "run_document"]
 
 
 @dataclass
@@ -98,8 +99,8 @@ def _record(k: int, t: float, rig: Rig, nav: Navigator, scan: SonarScan, obs: Ob
             command: PointCommand | TricycleCommand) -> StepRecord:
     return StepRecord(
         step=k, time=t, true_pose=rig.robot.true_pose(), odom_pose=rig.robot.odom_pose(),
-        ranges=np.asarray(scan.ranges, float), inputs=_array(nav.last_inputs),
-        context=_array(nav.last_context), outputs=_array(nav.last_outputs),
+        ranges=np.asarray(scan.ranges, float), inputs=_array(getattr(nav, "last_inputs", None)),
+        context=_array(getattr(nav, "last_context", None)), outputs=_array(getattr(nav, "last_outputs", None)),
         command=cast("tuple[float, float]", tuple(float(c) for c in command)), clearance=rig.clearance(),
         robot_state=dict(rig.robot.state()), rays=getattr(scan, "rays", None), ghost=getattr(scan, "ghost", None))
 
@@ -109,26 +110,43 @@ def _array(value):
 
 
 def run_episode(world: World, task_index: int, options: EpisodeOptions,
-                recorder=None) -> EpisodeResult:
-    """Run task `task_index` of `world`; `recorder` (EpisodeRecorder) gets every step."""
-    if not 0 <= task_index < len(world.tasks):
-        raise ValueError(f"--task {task_index}: {world.name} has tasks 0..{len(world.tasks) - 1}")
+                recorder=None, navigator: Navigator | None = None) -> EpisodeResult:
+    """Run task `task_index` of `world`; `recorder` (EpisodeRecorder) gets every step;
+    `navigator`: an object to drive instead of the one options.navigator names."""
+    check_task(world, task_index)
     opts = options.resolved()
-    task = world.tasks[task_index]
-    seeds = episode_seed(opts.seed, world.name, task_index)
-    navigator = build_navigator(opts)
-    navigator.reset(task)
-    rig = episode_rig(world, task, opts, seeds)
-    try:
-        if is_privileged(navigator):
-            navigator.grant(privilege(world, rig, opts, seeds))  # type: ignore[attr-defined]
-        steps, event = _loop(rig, navigator, task, opts, recorder)
-    finally:
-        rig.close()
-    result = EpisodeResult(_run_json(world, task_index, task, opts, steps, event), steps)
+    steps: list[StepRecord] = []
+    for step in episode_steps(world, task_index, opts, navigator, with_rays=recorder is not None):
+        steps.append(step)
+        if recorder is not None:
+            recorder.record_step(step)
+    event = steps[-1].event if steps else "failure"
+    result = EpisodeResult(_run_json(world, task_index, world.tasks[task_index], opts, steps, event), steps)
     if recorder is not None:
         recorder.close(result.outcome)
     return result
+
+
+def episode_steps(world: World, task_index: int, options: EpisodeOptions, navigator: Navigator | None = None,
+                  *, with_rays: bool = False) -> Iterator[StepRecord]:
+    """The episode loop, one StepRecord per control step (module docstring): its `event` is ""
+    until the last step, which says "goal", "collision" (with `hit`: the object touched) or
+    "failure" (the budget ran out). The rig is closed when the loop ends or is closed early.
+    `navigator`: an object to drive instead of the one options.navigator names."""
+    check_task(world, task_index)
+    opts = options.resolved()
+    task = world.tasks[task_index]
+    seeds = episode_seed(opts.seed, world.name, task_index)
+    nav = build_navigator(opts) if navigator is None else navigator
+    nav.reset(task)
+    rig = episode_rig(world, task, opts, seeds)
+    yield from _steps(rig, nav, world, task, opts, seeds, with_rays)
+
+
+def check_task(world: World, task_index: int) -> None:
+    """ValueError naming --task unless `world` has task `task_index`."""
+    if not 0 <= task_index < len(world.tasks):
+        raise ValueError(f"--task {task_index}: {world.name} has tasks 0..{len(world.tasks) - 1}")
 
 
 def privilege(world: World, rig: Rig, opts: EpisodeOptions, seeds: np.random.SeedSequence) -> Privilege:
@@ -140,27 +158,39 @@ def privilege(world: World, rig: Rig, opts: EpisodeOptions, seeds: np.random.See
     return Privilege(world, rig.robot.true_pose, params, opts.point_radius, stream)
 
 
-def _loop(rig: Rig, navigator: Navigator, task: Task, opts: EpisodeOptions, recorder) -> tuple[list[StepRecord], str]:
-    goal = task.goal
-    tol = metrics.goal_tolerance(opts.robot)
-    budget = opts.budget(math.hypot(goal[0] - task.start[0], goal[1] - task.start[1]))
-    steps: list[StepRecord] = []
-    dt = opts.dt if opts.robot == "tricycle" else 1.0
-    for k in range(budget):
-        scan, obs = rig.observe(goal, with_rays=recorder is not None)
-        command = navigator.decide(obs)
-        rig.step(command, opts.dt)
-        steps.append(_record(k, (k + 1) * dt, rig, navigator, scan, obs, command))
-        event = _event(rig, goal, tol)
-        if recorder is not None:
-            steps[-1].event = event
-            recorder.record_step(steps[-1])
-        if event:
-            steps[-1].event = event
-            return steps, event
-    if steps:
-        steps[-1].event = "failure"
-    return steps, "failure"
+def _steps(rig: Rig, nav: Navigator, world: World, task: Task, opts: EpisodeOptions,
+           seeds: np.random.SeedSequence, with_rays: bool) -> Iterator[StepRecord]:
+    try:
+        if is_privileged(nav):
+            nav.grant(privilege(world, rig, opts, seeds))  # type: ignore[attr-defined]
+        goal, tol = task.goal, metrics.goal_tolerance(opts.robot)
+        budget = opts.budget(math.hypot(goal[0] - task.start[0], goal[1] - task.start[1]))
+        dt = opts.dt if opts.robot == "tricycle" else 1.0
+        for k in range(budget):
+            scan, obs = rig.observe(goal, with_rays=with_rays)
+            command = as_command(nav.decide(obs), opts)
+            rig.step(command, opts.dt)
+            record = _record(k, (k + 1) * dt, rig, nav, scan, obs, command)
+            record.event = _event(rig, goal, tol) or ("failure" if k == budget - 1 else "")
+            if record.event == "collision":
+                record.hit = rig.hit()
+            yield record
+            if record.event:
+                return
+    finally:
+        rig.close()
+
+
+def as_command(answer, opts: EpisodeOptions) -> PointCommand | TricycleCommand:
+    """A navigator's answer as its robot's command: a command as it is; a pair as one; a bare
+    number as the direction [rad] (point robot, at the run's step) or the steering angle [rad]
+    (tricycle, at the run's speed): docs/spec.md 5.5."""
+    kind = PointCommand if opts.robot == "point" else TricycleCommand
+    if isinstance(answer, kind):
+        return answer
+    if isinstance(answer, (int, float, np.floating, np.integer)):
+        return kind(float(answer), opts.step if opts.robot == "point" else opts.speed)
+    return kind(*(float(v) for v in answer))
 
 
 def _event(rig: Rig, goal, tol: float) -> str:
@@ -179,18 +209,19 @@ def _run_json(world: World, task_index: int, task, opts: EpisodeOptions,
     last_true = steps[-1].true_pose if steps else start
     last_odom = steps[-1].odom_pose if steps else start
     return run_document(world, task_index, task, opts, xy, (last_true, last_odom),
-                        [s.clearance for s in steps], event)
+                        [s.clearance for s in steps], event, hit=steps[-1].hit if steps else None)
 
 
 def run_document(world: World, task_index: int, task, opts: EpisodeOptions, xy, last: tuple[Pose2, Pose2],
-                 clearances, event: str, constant: tuple[dict, str] | None = None) -> dict:
+                 clearances, event: str, constant: tuple[dict, str] | None = None, hit: str | None = None) -> dict:
     """The run JSON from the true path xy (start first), the last (true, odometry) poses and
     the per-step clearances: one owner for both the per-episode and the batched runner.
-    `constant`: run_constants(opts), when many runs share the options."""
+    `constant`: run_constants(opts), when many runs share the options. `hit`: the object a
+    collision touched ("box[2]", "cylinder[0]", "mesh[0]", "wall"), added as "hit" when given."""
     last_true, last_odom = last
     outcome = metrics.outcome(reached=event == "goal", contact=event == "collision")
     length, undulations = metrics.path_length(xy), metrics.undulations(xy)  # each computed once
-    return {
+    doc = {
         "world": world.name, "task": task_index, "outcome": outcome, "steps": len(xy) - 1,
         "seed": opts.seed, "path_length": length,
         "path_ratio": metrics.path_ratio(xy, task.goal, length),
@@ -206,6 +237,9 @@ def run_document(world: World, task_index: int, task, opts: EpisodeOptions, xy, 
         "options": opts.as_dict() if constant is None else dict(constant[0]),
         "model_digest": model_digest(opts) if constant is None else constant[1],
     }
+    if hit is not None:  # docs/spec.md §2.5: only a collision names what it touched
+        doc["hit"] = hit
+    return doc
 
 
 def run_constants(opts: EpisodeOptions) -> tuple[dict, str]:

@@ -22,7 +22,7 @@ from dataclasses import dataclass, replace
 from bulletnav.core.params import CONTROL_DT, POINT_RADIUS, ROBOT_KINDS, TRICYCLE_SPEED
 from bulletnav.core.robot.kinematics import TricycleParams
 from bulletnav.core.sonar.model import MAX_MULTIPATH, SonarConfig
-from bulletnav.navigators.registry import loads_weights, navigator_names, point_step
+from bulletnav.navigators.registry import external, loads_weights, navigator_names, point_step
 from bulletnav.nets.weights import SHIPPED
 
 NAVIGATORS = navigator_names(first="context")  # the registered ones, the default first
@@ -67,11 +67,12 @@ class EpisodeOptions:
     multipath: int = 2  # specular bounces the realistic (acoustic) sonar traces; 0 = first hits only
 
     def __post_init__(self) -> None:
-        for name, allowed in (("navigator", NAVIGATORS), ("robot", ROBOTS),
-                              ("dynamics", DYNAMICS), ("sonar", SONARS)):
+        for name, allowed in (("robot", ROBOTS), ("dynamics", DYNAMICS), ("sonar", SONARS)):
             if getattr(self, name) not in allowed:
                 raise ValueError(f"--{name}: must be one of {', '.join(allowed)}, "
                                  f"got {getattr(self, name)!r}")
+        if self.navigator not in NAVIGATORS:
+            self._check_external()
         if self.pose not in ("",) + POSES:
             raise ValueError(f"--pose: must be one of {', '.join(POSES)}, got {self.pose!r}")
         if self.navigator == "reactive" and self.robot != "point":
@@ -102,6 +103,14 @@ class EpisodeOptions:
             value = getattr(self, name)
             if not (math.isfinite(value) and 0 <= value <= 90):
                 raise ValueError(f"--{name.replace('_', '-')}: must lie in [0, 90] deg, got {value}")
+
+    def _check_external(self) -> None:
+        """A navigator from outside (navigators/plugins.py): it resolves (its module is imported
+        here, once per process) and drives this robot."""
+        regs = external(self.navigator)  # ValueError: not a built-in, a module:Class nor an entry point
+        if self.robot not in regs:
+            raise ValueError(f"--navigator {self.navigator}: drives the {' and '.join(regs)} robot only "
+                             f"(its class's robots), not the {self.robot}")
 
     def _check_variant(self) -> None:
         """A shipped net of the kind this navigator runs on this robot, and no --model beside it."""

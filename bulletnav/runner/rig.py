@@ -21,7 +21,7 @@ from typing import Protocol
 import numpy as np
 import numpy.typing as npt
 
-from bulletnav.core.geometry import Pose2, Shapes2D, clearance, rect_corners, wrap_angle
+from bulletnav.core.geometry import Pose2, Shapes2D, clearance, nearest_shape, rect_corners, wrap_angle
 from bulletnav.core.interfaces import Observation, PointCommand, Robot, TricycleCommand
 from bulletnav.core.params import POINT_RADIUS
 from bulletnav.core.robot.kinematics import TricycleParams
@@ -103,6 +103,7 @@ class Rig:
     footprint: np.ndarray  # (M, 2) perimeter points in the robot frame [m]; (1, 2) for a disc
     radius: float  # [m] subtracted from point clearances (the point robot's disc), 0 for a footprint
     client: Client | None = None
+    world: World | None = None  # for hit(): which object of it was touched
 
     def reset(self, pose: Pose2) -> None:
         """Put the robot at pose (a new run, or the next place to look from)."""
@@ -138,15 +139,43 @@ class Rig:
 
     def clearance(self) -> float:
         """True distance [m] from the robot's body to the nearest object."""
+        return max(0.0, float(clearance(self.shapes, self._body_points()).min()) - self.radius)
+
+    def _body_points(self) -> np.ndarray:
+        """The footprint's perimeter points (M, 2) at the true pose [m], world frame."""
         pose = self.robot.true_pose()
         c, s = math.cos(pose.theta), math.sin(pose.theta)
-        pts = self.footprint @ np.array([[c, s], [-s, c]]) + (pose.x, pose.y)
-        return max(0.0, float(clearance(self.shapes, pts).min()) - self.radius)
+        return self.footprint @ np.array([[c, s], [-s, c]]) + (pose.x, pose.y)
+
+    def hit(self) -> str | None:
+        """The object the robot touched, named as in the world file ("box[2]", "cylinder[0]",
+        "mesh[1]", or "wall"): PyBullet's first contact where the robot is a PyBullet body,
+        else the object nearest its body (the kinematic and analytic collision check)."""
+        if self.world is None:
+            return None
+        touched = getattr(self.robot, "touched", None)
+        obj = touched() if callable(touched) else None
+        if obj is not None:
+            return object_name(self.world, obj)
+        near = nearest_shape(self.shapes, self._body_points())
+        if near is None:
+            return None
+        kind, index = near
+        return "wall" if kind == "box" and index >= len(self.world.boxes) else f"{kind}[{index}]"
 
     def close(self) -> None:
         if self.client is not None:
             self.client.disconnect()
             self.client = None
+
+
+def object_name(world: World, obj: object) -> str:
+    """How the world file names one of its objects ("box[2]"); a wall box is "wall"."""
+    for kind, objects in (("box", world.boxes), ("cylinder", world.cylinders), ("mesh", world.meshes)):
+        for i, candidate in enumerate(objects):
+            if candidate is obj:
+                return f"{kind}[{i}]"
+    return "wall"
 
 
 def tricycle_footprint(params: TricycleParams) -> np.ndarray:
@@ -203,7 +232,7 @@ def build_rig(world: World, config: RigConfig, rng: np.random.Generator, start: 
             client.disconnect()
         raise
     footprint = np.zeros((1, 2)) if params is None else tricycle_footprint(params)
-    return Rig(config, robot, sonar, shapes, footprint, config.point_radius, client)
+    return Rig(config, robot, sonar, shapes, footprint, config.point_radius, client, world)
 
 
 def needs_bullet(opts: EpisodeOptions) -> bool:

@@ -23,6 +23,7 @@ from typing import TYPE_CHECKING, cast
 from bulletnav.core.geometry import Pose2
 from bulletnav.core.interfaces import TricycleCommand
 from bulletnav.core.robot.kinematics import TricycleParams, odometry_step, rear_wheel_speeds
+from bulletnav.core.world.model import Box, Cylinder, Mesh
 from bulletnav.errors import UserError
 from bulletnav.sim.client import Quaternion, Vec3, pybullet_module, time_step
 from bulletnav.sim.robot_parts import (
@@ -95,6 +96,7 @@ class BulletTricycle:
             if info.name != "sonar_joint":
                 c.resetJointState(self.body, info.joint_index, 0.0, 0.0)
         self._steer_target = self._speed = 0.0
+        self._touched: int | None = None
         self._drive = [0.0, 0.0]  # [rad] the wheel turns the velocity loops were asked for since reset
         self._encoders = self._read_encoders()
         self._odom = pose
@@ -180,7 +182,15 @@ class BulletTricycle:
         self._encoders = new
 
     def _touching_obstacle(self) -> bool:
-        return any(pt[2] in self._obstacles for pt in self.client.getContactPoints(bodyA=self.body))
+        for pt in self.client.getContactPoints(bodyA=self.body):
+            if pt[2] in self._obstacles:
+                self._touched = pt[2]  # the body of the first contact
+                return True
+        return False
+
+    def touched(self) -> Box | Cylinder | Mesh | None:
+        """The world object (Box, Cylinder, Mesh) of the first contact since reset, None if none."""
+        return self.scene.object_of.get(self._touched) if self._touched is not None else None
 
     def _set_steering(self, angle: float, rate: float = 0.0) -> None:
         """Servo to `angle` [rad], feeding forward the target's slew `rate` [rad/s]."""

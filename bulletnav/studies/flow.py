@@ -41,7 +41,7 @@ from bulletnav.core.geometry import Pose2, clearance, wrap_angle
 from bulletnav.core.interfaces import Observation
 from bulletnav.core.params import POINT_RADIUS
 from bulletnav.core.world.model import Task, World
-from bulletnav.navigators.registry import build_navigator, navigator_names
+from bulletnav.navigators.registry import build_navigator, is_builtin, navigator_names
 from bulletnav.runner.options import EpisodeOptions
 from bulletnav.runner.rig import Rig, RigConfig, build_rig
 
@@ -71,7 +71,7 @@ class Flow:
 
 def make_navigator(name: str, model: str | None = None):
     """The point-robot navigator for the flow, with the step it was made for (its own)."""
-    if name not in FLOW_NAVIGATORS:
+    if name not in FLOW_NAVIGATORS and is_builtin(name):  # one from outside: EpisodeOptions checks it
         raise ValueError(f"--navigator {name}: must be one of {', '.join(FLOW_NAVIGATORS)}")
     return build_navigator(EpisodeOptions(navigator=name, robot="point", model=model or ""))
 
@@ -98,7 +98,7 @@ def fresh_direction(nav, rig: Rig, cell, start, goal) -> float:
     line = np.asarray(cell, float) - np.asarray(start, float)
     heading = math.atan2(line[1], line[0]) if np.hypot(*line) > 1e-9 else 0.0
     nav.reset(Task((float(start[0]), float(start[1]), heading), tuple(goal)))
-    for _ in range(WARMUP.get(nav.name, 0)):
+    for _ in range(WARMUP.get(getattr(nav, "name", ""), 0)):
         _decide(nav, rig, cell, heading, goal)
     return _decide(nav, rig, cell, heading, goal)
 

@@ -55,10 +55,11 @@ def _navigator_choices(argv):
     for name in argv:
         sub = next(a for a in parser._actions if isinstance(a.choices, dict) and name in a.choices)
         parser = sub.choices[name]
-    return next(tuple(a.choices) for a in parser._actions if "--navigator" in a.option_strings)
+    text = next(a.help for a in parser._actions if "--navigator" in a.option_strings)
+    return tuple(text.split("one of ", 1)[1].split(" (default", 1)[0].split(", "))  # cli add_navigator
 
 
-def test_every_registered_name_is_a_cli_choice_in_the_old_order():
+def test_every_registered_name_is_a_cli_choice_in_the_old_order():  # a module:Class is one too
     assert navigator_names() == ("reactive", "context", "teacher", "goal", "potential", "vfh", "grid", "oracle",
                                  "shielded")
     for command in ("run", "eval"):
