@@ -71,6 +71,12 @@ def emit_json(doc: Any) -> None:
     stream.flush()
 
 
+def say(text: str, use_json: bool) -> None:
+    """A command's human result: on stdout, or on stderr under --json (stdout is the JSON's).
+    Diagnostics (warnings, progress, errors) always go to stderr."""
+    print(text, file=sys.stderr if use_json else sys.stdout, end="" if text.endswith("\n") else "\n", flush=True)
+
+
 def run_handler(args: argparse.Namespace) -> int:
     """Call args.func(args); UserError -> one line on stderr and exit 2."""
     use_json = bool(getattr(args, "json", False))

@@ -37,7 +37,7 @@ from bulletnav.cli.eval_suite import load_suite, suite_document
 from bulletnav.core.params import CONTEXT_STEP, CONTROL_DT, REACTIVE_STEP, TRICYCLE_SPEED
 from bulletnav.core.robot.kinematics import TricycleParams
 from bulletnav.core.sonar.model import MAX_MULTIPATH
-from bulletnav.core.world.loader import load_world
+from bulletnav.core.world.loader import load_world, world_path
 from bulletnav.errors import UserError
 from bulletnav.navigators.plugins import GROUP
 from bulletnav.navigators.registry import (
@@ -49,7 +49,6 @@ from bulletnav.navigators.registry import (
     weight_navigators,
 )
 from bulletnav.nets.weights import SHIPPED
-from bulletnav.resources import worlds_dir
 from bulletnav.runner import campaign
 from bulletnav.runner.campaign import summarize, write_overview
 from bulletnav.runner.episode import run_episode
@@ -210,13 +209,10 @@ def _add_campaign_options(parser) -> None:
 # ---- shared helpers (heavy layers imported inside) ---------------------------------
 
 def resolve_world_path(text: str) -> Path:
-    """A world file, or the name of a shipped world."""
-    p = Path(text)
-    if p.exists() and not p.is_dir():  # a FIFO or device too: the loader says why it is no world
+    """A world file, or the name of a shipped world (core/world/loader.world_path)."""
+    p = world_path(text)
+    if p.exists() and not p.is_dir():
         return p
-    shipped = worlds_dir() / f"{text}.toml"
-    if shipped.is_file():
-        return shipped
     raise UserError(f"{text}: no such world file (nor a shipped world of that name)")
 
 

@@ -14,7 +14,7 @@ def register(sub) -> None:
     wsub.required = True
 
     check = wsub.add_parser("check", help="validate world files")
-    check.add_argument("files", nargs="+", metavar="FILE", help="world files (.toml) to validate")
+    check.add_argument("files", nargs="+", metavar="WORLD", help="world files (.toml) or shipped world names")
     add_json(check)
     check.set_defaults(func=_check)
 
@@ -27,14 +27,14 @@ def register(sub) -> None:
     rnd.set_defaults(func=_random)
 
     show = wsub.add_parser("show", help="draw a world top-down (PNG, SVG or PDF)")
-    show.add_argument("file", metavar="FILE", help="world file (.toml)")
+    show.add_argument("file", metavar="WORLD", help="world file (.toml) or a shipped world's name")
     show.add_argument("--out", required=True, metavar="FILE",
                       help="picture to write; its extension (.png, .svg, .pdf) is its format")
     add_json(show)
     show.set_defaults(func=_show)
 
     met = wsub.add_parser("metrics", help="BARN's difficulty metrics of every task, on the robot's C-space")
-    met.add_argument("files", nargs="+", metavar="FILE", help="world files (.toml)")
+    met.add_argument("files", nargs="+", metavar="WORLD", help="world files (.toml) or shipped world names")
     met.add_argument("--robot", choices=("point", "tricycle"), default="tricycle",
                      help="whose C-space: the point robot (a point) or the tricycle (its footprint's "
                           "circumscribed circle, 0.351 m; default)")

@@ -13,7 +13,7 @@ import sys
 
 from bulletnav.cli.common import atomic_write_bytes, atomic_write_text, emit_json, plot_path, writable_path
 from bulletnav.core.world.generate import RandomWorldConfig, generate_world
-from bulletnav.core.world.loader import dump_world, load_world, parse_world, text_problems
+from bulletnav.core.world.loader import dump_world, load_world, parse_world, text_problems, world_path
 from bulletnav.errors import UserError
 
 
@@ -48,7 +48,7 @@ def random_command(args) -> int:
 
 
 def show_command(args) -> int:
-    world = load_world(args.file)
+    world = load_world(world_path(args.file))
     out, fmt = plot_path(args.out, "--out")
     from bulletnav.plots.world import render_world
     atomic_write_bytes(out, render_world(world, fmt=fmt))

@@ -1,18 +1,17 @@
 """`bulletnav world metrics FILE... [--robot point|tricycle] [--json]` (core/world/metrics.py).
 
 BARN's difficulty metrics of every task of every world, on the robot's C-space
-(default the tricycle's). Human output: a table per world on stderr. --json:
+(default the tricycle's). Human output: a table per world. --json:
 {"robot", "radius", "records": [one record per (world, task)]}, each record
 {"file", "world", "task", "feasible", and every METRIC_KEYS value (null when the
-C-space holds no path)}. A bad file: one line naming it, exit 2, nothing printed.
+C-space holds no path)}. FILE is a world file or a shipped world's name. The tables go
+to stdout (to stderr under --json). A bad file: one line naming it, exit 2, nothing printed.
 """
 from __future__ import annotations
 
-import sys
-
-from bulletnav.cli.common import emit_json
+from bulletnav.cli.common import emit_json, say
 from bulletnav.core.world.cspace import robot_radius
-from bulletnav.core.world.loader import load_world
+from bulletnav.core.world.loader import load_world, world_path
 from bulletnav.core.world.metrics import METRIC_KEYS, world_metrics
 from bulletnav.core.world.model import World
 
@@ -37,13 +36,13 @@ def _table(records: list[dict]) -> str:
 
 
 def metrics_command(args) -> int:
-    worlds = [(f, load_world(f)) for f in args.files]  # every file checked before any output
+    worlds = [(f, load_world(world_path(f))) for f in args.files]  # every file checked before any output
     radius = robot_radius(args.robot)
     records = []
     for file, world in worlds:
         recs = metric_records(str(file), world, radius)
         if recs:
-            sys.stderr.write(_table(recs))
+            say(_table(recs), getattr(args, "json", False))
         records += recs
     if getattr(args, "json", False):
         emit_json({"robot": args.robot, "radius": round(radius, 4), "records": records})

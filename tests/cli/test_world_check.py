@@ -41,7 +41,7 @@ def test_valid_file_exits_0(tmp_path, capfd):
     path = good_file(tmp_path)
     assert main(["world", "check", str(path)]) == 0
     out, err = capfd.readouterr()
-    assert out == "" and err == f"ok {path}: 2 boxes, 2 cylinders, 2 tasks\n"
+    assert err == "" and out == f"ok {path}: 2 boxes, 2 cylinders, 2 tasks\n"
 
 
 def _mixed_files(tmp_path) -> list[str]:
@@ -60,9 +60,8 @@ def test_mixed_files_report_each_problem(tmp_path, capfd):
     files = _mixed_files(tmp_path)
     assert main(["world", "check", *files]) == 2
     out, err = capfd.readouterr()
-    lines = err.splitlines()
-    assert out == "" and "Traceback" not in err
-    assert lines[0] == f"ok {files[0]}: 2 boxes, 2 cylinders, 2 tasks"
+    lines = [""] + err.splitlines()  # the problems on stderr, the result on stdout
+    assert out == f"ok {files[0]}: 2 boxes, 2 cylinders, 2 tasks\n" and "Traceback" not in err
     assert lines[1:3] == [f"{files[1]}: nmae: unknown key (did you mean 'name'?)",
                           f"{files[1]}: name: required key is missing"]
     assert lines[3].startswith(f"{files[2]}: not UTF-8 text")
@@ -95,7 +94,7 @@ def test_console_script_never_tracebacks(tmp_path):
     assert len(done.stderr.splitlines()) == 7
     done = subprocess.run([str(BULLETNAV), "world", "check", files[0]],
                           capture_output=True, text=True, timeout=60)
-    assert done.returncode == 0 and done.stdout == "" and done.stderr.startswith("ok ")
+    assert done.returncode == 0 and done.stderr == "" and done.stdout.startswith("ok ")  # the result on stdout
 
 
 def test_shipped_worlds_are_valid(capfd):
@@ -103,4 +102,10 @@ def test_shipped_worlds_are_valid(capfd):
     if not files:
         pytest.skip("no worlds/*.toml shipped yet")
     assert main(["world", "check", *files]) == 0, capfd.readouterr().err
-    assert capfd.readouterr().err.count("\nok ") + 1 == len(files)
+    assert capfd.readouterr().out.count("\nok ") + 1 == len(files)
+
+
+def test_a_shipped_world_is_checked_by_its_name(capfd):
+    assert main(["world", "check", "lab-1-scattered"]) == 0
+    out, err = capfd.readouterr()
+    assert out.startswith("ok lab-1-scattered: 8 boxes") and err == ""

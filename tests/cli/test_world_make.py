@@ -97,3 +97,9 @@ def test_show_bad_out_folder_exits_2(tmp_path, capfd):
     world.write_text(random_text(0))
     assert main(["world", "show", str(world), "--out", str(tmp_path / "nope" / "m.png")]) == 2
     assert "--out" in _one_error_line(capfd.readouterr().err)
+
+
+def test_show_draws_a_shipped_world_by_its_name(tmp_path, capfd):
+    png = tmp_path / "lab.png"
+    assert main(["world", "show", "lab-1-scattered", "--out", str(png)]) == 0
+    assert png.read_bytes().startswith(PNG_MAGIC)

@@ -26,3 +26,9 @@ def test_a_bad_file_is_one_line_and_exit_2(capfd, tmp_path):
     assert _run(["world", "metrics", ROOT / "worlds" / "lab-1-scattered.toml", bad, "--json"]) == 2
     out, err = capfd.readouterr()
     assert out == "" and len(err.strip().splitlines()) == 1 and str(bad) in err and "Traceback" not in err
+
+
+def test_a_shipped_world_by_name_prints_its_table_on_stdout(capfd):
+    assert _run(["world", "metrics", "lab-6-turns"]) == 0
+    out, err = capfd.readouterr()
+    assert out.startswith("lab-6-turns (lab-6-turns)") and "tort" in out and err == ""

@@ -32,6 +32,7 @@ from bulletnav.core.world.meshes import read_mesh_entry
 from bulletnav.core.world.model import ROBOT_CLEARANCE, Box, Cylinder, Mesh, Task, World
 from bulletnav.errors import UserError
 from bulletnav.fileio import read_input_bytes
+from bulletnav.resources import worlds_dir
 
 # [m] slack for edges and clearances: dump_world rounds to 6 decimals (1 um),
 # which must not turn a world that touches the arena edge into a bad one.
@@ -40,6 +41,17 @@ _Obj = TypeVar("_Obj", Box, Cylinder, Mesh, Task)
 
 
 # ---- reading files ----------------------------------------------------------
+
+def world_path(text: str | Path) -> Path:
+    """A world file as given, else the shipped world of that name (`lab-1-scattered` ->
+    worlds/lab-1-scattered.toml): what every command and the Python API take as WORLD.
+    The text as given when neither exists (the loader then says the file is missing)."""
+    p = Path(text)
+    if p.exists() and not p.is_dir():  # a FIFO or device too: the loader says why it is no world
+        return p
+    shipped = worlds_dir() / f"{text}.toml"
+    return shipped if shipped.is_file() else p
+
 
 def load_world(path: str | Path) -> World:
     """The World in a file, or UserError naming the file and its first problem."""
