@@ -41,6 +41,7 @@ ALLOWED["runner"] = BASE | {"sim", "nets", "navigators", "record", "runner"}
 ALLOWED["learning"] = ALLOWED["runner"] | {"learning", ""}  # "": bulletnav.__version__
 ALLOWED["studies"] = ALLOWED["learning"] | {"plots", "studies"}
 ALLOWED["cli"] = ALLOWED["studies"] | {"cli"}
+ALLOWED["api"] = ALLOWED["runner"] | {"api"}  # the Python API (bulletnav/api.py): on the runner
 
 
 def module_name(path: Path) -> str:

@@ -1,0 +1,60 @@
+"""The Python API (bulletnav/api.py): the commands' episodes, typed, with your navigator object."""
+import dataclasses
+import json
+import math
+
+import pytest
+
+import bulletnav
+from bulletnav.core.world.loader import load_world
+from bulletnav.resources import worlds_dir
+from exit_code import cli
+
+POINT = bulletnav.EpisodeOptions(robot="point", sonar="ideal")
+
+
+class Straight:
+    robot_kind = "point"
+
+    def reset(self, task):
+        self.goal = task.goal
+
+    def decide(self, obs):
+        return obs.pose.theta + obs.goal_bearing
+
+
+def test_load_world_takes_a_shipped_name_or_a_file():
+    assert bulletnav.load_world("lab-1-scattered") == load_world(worlds_dir() / "lab-1-scattered.toml")
+    assert bulletnav.load_world(worlds_dir() / "sim-1-scatter.toml").name == "sim-1-scatter"
+
+
+def test_to_json_has_the_keys_and_values_of_run_json(capfd):
+    result = bulletnav.run_episode("sim-1-scatter", task=1, navigator="vfh", config=POINT)
+    assert cli(["run", "sim-1-scatter", "--task", "1", "--navigator", "vfh", "--robot", "point",
+                "--sonar", "ideal", "--json"]) in (0, 1)
+    assert result.to_json() == json.loads(capfd.readouterr().out)
+    assert (result.outcome, result.steps) == (result.run["outcome"], result.run["steps"])
+    assert len(result.trajectory) == result.steps + 1 and result.hit is None
+
+
+def test_your_navigator_object_runs_and_its_collision_names_the_object():
+    result = bulletnav.run_episode("sim-1-scatter", task=0, navigator=Straight(), config=POINT)
+    assert result.outcome == "collision" and result.hit == "cylinder[6]"
+    assert result.to_json()["navigator"] == f"{__name__}:Straight"
+    x, y, _ = result.trajectory[-1]
+    goal = bulletnav.load_world("sim-1-scatter").tasks[0].goal
+    assert math.hypot(goal[0] - x, goal[1] - y) == pytest.approx(result.run["goal_error"])
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        result.outcome = "success"  # type: ignore[misc]
+
+
+def test_episode_steps_is_the_runners_loop():
+    steps = list(bulletnav.episode_steps("sim-1-scatter", 1, "vfh", POINT))
+    run = bulletnav.run_episode("sim-1-scatter", 1, "vfh", POINT)
+    assert [s.event for s in steps[:-1]] == [""] * (len(steps) - 1) and steps[-1].event == "goal"
+    assert [(s.true_pose.x, s.true_pose.y) for s in steps] == [p[:2] for p in run.trajectory[1:]]
+
+
+def test_a_navigator_for_another_robot_is_refused():
+    with pytest.raises(ValueError, match="drives the point robot"):
+        bulletnav.run_episode("sim-1-scatter", navigator=Straight(), config=bulletnav.EpisodeOptions())
