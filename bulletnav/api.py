@@ -6,7 +6,7 @@
     for step in bulletnav.episode_steps(world, navigator="context"): ...  # the runner's own loop
 
 `navigator` is a built-in name ("context", "vfh", ...), a "module:Class" spec, or an
-object that follows the Navigator protocol (docs/spec.md 5.5); `config` is an
+object that follows the Navigator protocol (docs/spec.md 7); `config` is an
 EpisodeOptions (robot, dynamics, sonar, seed, ...; its navigator is replaced by
 `navigator`). Every episode here is the one the commands run: same seed, same bytes.
 bulletnav/__init__.py imports this module on first use, so `import bulletnav` stays light.

@@ -2,7 +2,7 @@
 import bulletnav
 
 
-class Straight:  # the Navigator protocol (docs/spec.md 5.5): reset per episode, decide per step
+class Straight:  # the Navigator protocol (docs/spec.md 7): reset per episode, decide per step
     robot_kind, label = "point", "straight to the goal"
 
     def reset(self, task): ...

@@ -63,7 +63,8 @@ WORLD_HELP = "a world file (.toml), or the name of a shipped world such as lab-1
 NAVIGATOR_NOTE = "".join(f"; {label(n)}: plans on the world's true map and follows the true pose"
                          for n in NAVIGATORS if n not in navigator_names(privileged=False))
 LAB_NAVIGATORS = navigator_names("tricycle", first="context")  # the lab drives the tricycle
-NAV_CHOICES = {"robot": ROBOTS, "dynamics": DYNAMICS, "sonar": SONARS, "pose": POSES}
+# the built-in choices; --navigator also takes a module:Class (add_navigator), so argparse checks the others only
+NAV_CHOICES = {"navigator": NAVIGATORS, "robot": ROBOTS, "dynamics": DYNAMICS, "sonar": SONARS, "pose": POSES}
 
 
 def add_navigator(parser: argparse.ArgumentParser, names: tuple[str, ...], default: str, note: str = "") -> None:
@@ -72,7 +73,7 @@ def add_navigator(parser: argparse.ArgumentParser, names: tuple[str, ...], defau
     parser.add_argument("--navigator", default=default, metavar="NAME",
                         help=f"one of {', '.join(names)} (default {default}{note}); or your own: "
                              f"module:Class importable from PYTHONPATH, or the name of an installed "
-                             f"{GROUP} entry point (docs/spec.md 5.5)")
+                             f"{GROUP} entry point (docs/spec.md 7)")
 
 
 def check_navigator(name: str, robot: str, names: tuple[str, ...]) -> None:
@@ -90,7 +91,7 @@ def add_nav_options(parser: argparse.ArgumentParser) -> None:
     """NAV-OPTIONS of docs/spec.md §2.4, plus the step budget and control period."""
     defaults = {"robot": "tricycle", "dynamics": "bullet", "sonar": "realistic", "pose": None}
     add_navigator(parser, NAVIGATORS, "context", NAVIGATOR_NOTE)
-    for name, choices in NAV_CHOICES.items():
+    for name, choices in list(NAV_CHOICES.items())[1:]:
         parser.add_argument(f"--{name}", choices=choices, default=defaults[name],
                             help=f"default {defaults[name] or 'odometry for the tricycle, truth for the point robot'}")
     parser.add_argument("--model", metavar="FILE", default="",

@@ -53,6 +53,7 @@ class Observation(NamedTuple):
     goal_bearing: float  # [rad] goal direction relative to the robot heading
     pose: Pose2  # the believed pose (odometry or truth)
     goal: tuple[float, float]  # [m]
+    time: float = 0.0  # [s] of the episode at this step: k * dt for the tricycle, k for the point robot
 
 
 @dataclass(frozen=True)

@@ -48,6 +48,18 @@ class Privilege:
     seeds: np.random.SeedSequence  # the navigator's own stream, spawned from the episode's
 
 
+def as_command(answer: object, robot: str, amount: float) -> PointCommand | TricycleCommand:
+    """A navigator's answer as its robot's command (docs/spec.md §7.1): a command as it is,
+    a pair as one, a bare number as the direction [rad] (point robot) or the steering angle
+    [rad] (tricycle), with `amount` the run's step [m] or speed [m/s]."""
+    kind = PointCommand if robot == "point" else TricycleCommand
+    if isinstance(answer, kind):
+        return answer
+    if isinstance(answer, (int, float, np.floating, np.integer)):
+        return kind(float(answer), amount)
+    return kind(*(float(v) for v in answer))  # type: ignore[attr-defined]
+
+
 def is_privileged(navigator: object) -> bool:
     """Does this navigator ask for a Privilege (module docstring)?"""
     return bool(getattr(navigator, "privileged", False))

@@ -6,7 +6,7 @@ the entry-point group `bulletnav.navigators` of the installed packages, whose
 value is such a `module:Class` (pyproject: `[project.entry-points."bulletnav.navigators"]`).
 Importing the user's module is the one place bulletnav runs code from outside,
 and only for a name the user gave; nothing is imported for a built-in name.
-What the class must do is docs/spec.md §5.5 (navigators/base.Navigator).
+What the class must do is docs/spec.md §7 (navigators/base.Navigator).
 Every failure is one ValueError naming the option: `--navigator mypkg:Nope: module
 'mypkg' has no attribute 'Nope'`.
 """

@@ -3,7 +3,7 @@
 It covers the net navigators ("reactive", "context") on the point robot and the
 kinematic tricycle with the ideal sonar (no random numbers: runs are the same
 whatever the batch). Each step does for every active episode at once what
-episode._loop does for one: observe (core/batch/sonar.py), decide
+episode.episode_steps does for one: observe (core/batch/sonar.py), decide
 (core/batch/context.py and the net's numpy forward pass), act (the point
 robot's sampled step or core/batch/motion.py), then the clearance, collision
 and goal tests. Episodes from different worlds share a batch (their shapes are
@@ -38,7 +38,7 @@ from bulletnav.navigators.neural import ContextNetNavigator, ReactiveNetNavigato
 from bulletnav.navigators.registry import build_navigator
 from bulletnav.runner.episode import run_constants, run_document
 from bulletnav.runner.options import EpisodeOptions
-from bulletnav.runner.rig import rig_config, tricycle_footprint
+from bulletnav.runner.rig import body_points, nearest_object, rig_config, tricycle_footprint
 
 NAVIGATORS = ("reactive", "context")  # the net navigators the batch runs
 EVENTS = ("failure", "collision", "goal")  # a step's event code: none (the budget ends it), contact, goal
@@ -246,8 +246,10 @@ class BatchRunner:
         i = int(f.rows[r])
         world, task_index = self.items[i]
         last = Pose2(*(float(v) for v in f.pose[r]))
+        hit = (nearest_object(world, Shapes2D.from_world(world), body_points(self.footprint, last))
+               if event == "collision" else None)  # as the rig names a kinematic contact
         return run_document(world, task_index, world.tasks[task_index], self.opts, path.of(i),
-                            (last, last), [float(f.min_clear[r])], event, self.constant)
+                            (last, last), [float(f.min_clear[r])], event, self.constant, hit)
 
 
 class _PathBuffer:

@@ -39,7 +39,7 @@ from bulletnav.core.robot.kinematics import TricycleParams
 from bulletnav.core.sonar.model import SonarScan
 from bulletnav.core.world.model import Task, World
 from bulletnav.fileio import read_input_bytes
-from bulletnav.navigators.base import Navigator, Privilege, is_privileged
+from bulletnav.navigators.base import Navigator, Privilege, as_command, is_privileged
 from bulletnav.navigators.registry import build_navigator, default_variant, loads_weights
 from bulletnav.nets.weights import shipped_path
 from bulletnav.runner.options import EpisodeOptions
@@ -166,9 +166,10 @@ def _steps(rig: Rig, nav: Navigator, world: World, task: Task, opts: EpisodeOpti
         goal, tol = task.goal, metrics.goal_tolerance(opts.robot)
         budget = opts.budget(math.hypot(goal[0] - task.start[0], goal[1] - task.start[1]))
         dt = opts.dt if opts.robot == "tricycle" else 1.0
+        amount = opts.speed if opts.robot == "tricycle" else opts.step  # what a bare answer is given
         for k in range(budget):
             scan, obs = rig.observe(goal, with_rays=with_rays)
-            command = as_command(nav.decide(obs), opts)
+            command = as_command(nav.decide(obs._replace(time=k * dt)), opts.robot, amount)
             rig.step(command, opts.dt)
             record = _record(k, (k + 1) * dt, rig, nav, scan, obs, command)
             record.event = _event(rig, goal, tol) or ("failure" if k == budget - 1 else "")
@@ -179,18 +180,6 @@ def _steps(rig: Rig, nav: Navigator, world: World, task: Task, opts: EpisodeOpti
                 return
     finally:
         rig.close()
-
-
-def as_command(answer, opts: EpisodeOptions) -> PointCommand | TricycleCommand:
-    """A navigator's answer as its robot's command: a command as it is; a pair as one; a bare
-    number as the direction [rad] (point robot, at the run's step) or the steering angle [rad]
-    (tricycle, at the run's speed): docs/spec.md 5.5."""
-    kind = PointCommand if opts.robot == "point" else TricycleCommand
-    if isinstance(answer, kind):
-        return answer
-    if isinstance(answer, (int, float, np.floating, np.integer)):
-        return kind(float(answer), opts.step if opts.robot == "point" else opts.speed)
-    return kind(*(float(v) for v in answer))
 
 
 def _event(rig: Rig, goal, tol: float) -> str:

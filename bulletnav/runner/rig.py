@@ -142,10 +142,7 @@ class Rig:
         return max(0.0, float(clearance(self.shapes, self._body_points()).min()) - self.radius)
 
     def _body_points(self) -> np.ndarray:
-        """The footprint's perimeter points (M, 2) at the true pose [m], world frame."""
-        pose = self.robot.true_pose()
-        c, s = math.cos(pose.theta), math.sin(pose.theta)
-        return self.footprint @ np.array([[c, s], [-s, c]]) + (pose.x, pose.y)
+        return body_points(self.footprint, self.robot.true_pose())
 
     def hit(self) -> str | None:
         """The object the robot touched, named as in the world file ("box[2]", "cylinder[0]",
@@ -157,16 +154,29 @@ class Rig:
         obj = touched() if callable(touched) else None
         if obj is not None:
             return object_name(self.world, obj)
-        near = nearest_shape(self.shapes, self._body_points())
-        if near is None:
-            return None
-        kind, index = near
-        return "wall" if kind == "box" and index >= len(self.world.boxes) else f"{kind}[{index}]"
+        return nearest_object(self.world, self.shapes, self._body_points())
 
     def close(self) -> None:
         if self.client is not None:
             self.client.disconnect()
             self.client = None
+
+
+def body_points(footprint: np.ndarray, pose: Pose2) -> np.ndarray:
+    """A footprint's perimeter points (M, 2) [m] at pose, in the world frame."""
+    c, s = math.cos(pose.theta), math.sin(pose.theta)
+    pts: np.ndarray = footprint @ np.array([[c, s], [-s, c]]) + (pose.x, pose.y)
+    return pts
+
+
+def nearest_object(world: World, shapes: Shapes2D, points: np.ndarray) -> str | None:
+    """The name of the world's object nearest the body's points (what a kinematic contact
+    touched; the batched runner asks the same); None in a world with none."""
+    near = nearest_shape(shapes, points)
+    if near is None:
+        return None
+    kind, index = near
+    return "wall" if kind == "box" and index >= len(world.boxes) else f"{kind}[{index}]"
 
 
 def object_name(world: World, obj: object) -> str:

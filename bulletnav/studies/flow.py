@@ -41,6 +41,7 @@ from bulletnav.core.geometry import Pose2, clearance, wrap_angle
 from bulletnav.core.interfaces import Observation
 from bulletnav.core.params import POINT_RADIUS
 from bulletnav.core.world.model import Task, World
+from bulletnav.navigators.base import as_command
 from bulletnav.navigators.registry import build_navigator, is_builtin, navigator_names
 from bulletnav.runner.options import EpisodeOptions
 from bulletnav.runner.rig import Rig, RigConfig, build_rig
@@ -89,7 +90,7 @@ def observe_at(rig: Rig, xy, heading: float, goal) -> Observation:
 
 
 def _decide(nav, rig: Rig, cell, heading: float, goal) -> float:
-    return float(nav.decide(observe_at(rig, cell, heading, goal)).direction)
+    return float(as_command(nav.decide(observe_at(rig, cell, heading, goal)), "point", 0.0)[0])  # the direction
 
 
 def fresh_direction(nav, rig: Rig, cell, start, goal) -> float:

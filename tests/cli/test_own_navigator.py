@@ -103,3 +103,12 @@ def test_an_installed_entry_point_names_a_navigator(mymod, capfd):
                 "--json"]) in (0, 1)
     run = json.loads(capfd.readouterr().out)
     assert run["navigator"] == "straight" and run["steps"] > 0
+
+
+def test_the_flow_draws_your_navigators_directions(mymod, tmp_path, capfd):
+    code = cli(["flow", "sim-1-scatter", "--goal", "8", "5", "--navigator", "mymod:Straight", "--spacing", "0.5",
+                "--out", tmp_path / "flow.png", "--json"])
+    out, err = capfd.readouterr()
+    assert code == 0, err
+    doc = json.loads(out)
+    assert doc["navigator"] == "mymod:Straight" and doc["cells"] > 100 and doc["trap_cells"] == 0
