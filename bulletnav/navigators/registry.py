@@ -16,6 +16,7 @@ A name that is no registered one is a navigator from outside (navigators/plugins
 from __future__ import annotations
 
 import inspect
+import sys
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any, Protocol
@@ -141,6 +142,16 @@ def adopt(cls: type) -> str:
     if spec not in _EXTERNAL or _EXTERNAL[spec][next(iter(_EXTERNAL[spec]))].cls is not cls:
         _EXTERNAL[spec] = _external_registrations(spec, cls)
     return spec
+
+
+def source_file(name: str) -> str:
+    """The file that defines a navigator from outside ("" for a built-in, or a class with no
+    file): a results file keys its runs on it, so an edited navigator runs afresh."""
+    regs = external(name)
+    if not regs:
+        return ""
+    module = sys.modules.get(next(iter(regs.values())).cls.__module__)
+    return str(getattr(module, "__file__", "") or "")
 
 
 def _external_registrations(name: str, cls: type) -> dict[str, Registration]:

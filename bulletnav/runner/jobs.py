@@ -14,6 +14,7 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 
 from bulletnav.core.world.model import World
+from bulletnav.navigators.registry import source_file
 from bulletnav.runner.episode import EpisodeResult, file_digest, model_digest, run_episode
 from bulletnav.runner.options import EpisodeOptions
 
@@ -36,6 +37,8 @@ class Job:
             content += f"|meshes={self.world.meshes!r}"
         weights = model_digest(self.options.resolved())
         robot = f"|{file_digest(self.options.urdf)}" if self.options.urdf else ""  # an edited URDF runs afresh
+        source = source_file(self.options.navigator)  # a navigator from outside: its file, edited or not
+        robot += f"|nav={file_digest(source)}" if source else ""
         digest = hashlib.sha1(f"{opts}|{content}|{weights}{robot}".encode()).hexdigest()[:16]
         return f"{self.world.name}/{self.task}/{digest}"
 

@@ -1,9 +1,12 @@
 """A navigator of one's own (`--navigator module:Class`, or an entry point) through the commands."""
 import json
+import os
+import sys
 import textwrap
 
 import pytest
 
+from bulletnav.navigators import plugins, registry
 from exit_code import cli
 
 MODULE = '''
@@ -37,8 +40,17 @@ def mymod(tmp_path, monkeypatch):
     """mymod.py in a folder on PYTHONPATH (the workers are new processes: they import it too)."""
     (tmp_path / "mymod.py").write_text(textwrap.dedent(MODULE))
     monkeypatch.syspath_prepend(str(tmp_path))
-    monkeypatch.setenv("PYTHONPATH", f"{tmp_path}:{__import__('os').environ.get('PYTHONPATH', '')}")
-    return tmp_path
+    monkeypatch.setenv("PYTHONPATH", f"{tmp_path}:{os.environ.get('PYTHONPATH', '')}")
+    _forget()
+    yield tmp_path
+    _forget()
+
+
+def _forget():
+    """Each test imports its own mymod (the process caches a module and its registration)."""
+    sys.modules.pop("mymod", None)
+    plugins.load_class.cache_clear()
+    registry._EXTERNAL.clear()
 
 
 def test_eval_suite_runs_your_navigator_in_worker_processes_and_names_it(mymod, tmp_path, capfd):
@@ -112,3 +124,12 @@ def test_the_flow_draws_your_navigators_directions(mymod, tmp_path, capfd):
     assert code == 0, err
     doc = json.loads(out)
     assert doc["navigator"] == "mymod:Straight" and doc["cells"] > 100 and doc["trap_cells"] == 0
+
+
+def test_an_edited_navigator_is_not_resumed_from_an_old_results_file(mymod, tmp_path, capfd):
+    argv = ["eval", "sim-1-scatter", "--navigator", "mymod:Straight", "--robot", "point", *FAST, "--workers", "1",
+            "--results", tmp_path / "r.jsonl"]
+    assert cli(argv) == 0
+    assert cli(argv) == 0 and "resumed 9 of 9" in capfd.readouterr().err
+    (mymod / "mymod.py").write_text(textwrap.dedent(MODULE) + "\n# edited\n")
+    assert cli(argv) == 0 and "resumed" not in capfd.readouterr().err
