@@ -25,6 +25,7 @@ examples:
   bulletnav lab --out out/lab                       # the laboratory experiment, 38 runs
   bulletnav paper --quick --plots figures/          # Tables 1-5 beside the paper's, as figures too
   bulletnav world random --seed 3 --out w.toml && bulletnav world show w.toml --out w.svg
+  bulletnav eval --suite suite --navigator mypkg.planner:MyPlanner   # your own navigator (docs/spec.md 7)
 
 Every command that produces a result takes --json (one JSON document on stdout).
 Exit codes: 0 success, 1 the work ran and found a failure it reports, 2 bad input.

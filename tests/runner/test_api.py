@@ -2,6 +2,9 @@
 import dataclasses
 import json
 import math
+import subprocess
+import sys
+from pathlib import Path
 
 import pytest
 
@@ -11,6 +14,7 @@ from bulletnav.resources import worlds_dir
 from exit_code import cli
 
 POINT = bulletnav.EpisodeOptions(robot="point", sonar="ideal")
+ROOT = Path(__file__).resolve().parents[2]
 
 
 class Straight:
@@ -58,3 +62,11 @@ def test_episode_steps_is_the_runners_loop():
 def test_a_navigator_for_another_robot_is_refused():
     with pytest.raises(ValueError, match="drives the point robot"):
         bulletnav.run_episode("sim-1-scatter", navigator=Straight(), config=bulletnav.EpisodeOptions())
+
+
+def test_import_bulletnav_loads_neither_pybullet_nor_torch_until_the_api_is_used():
+    code = ("import sys, bulletnav; light = not {'pybullet', 'torch'} & set(sys.modules); "
+            "bulletnav.load_world('lab-1-scattered'); print(light, 'bulletnav.api' in sys.modules)")
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120,
+                          env={"PYTHONPATH": str(ROOT), "PATH": "/usr/bin:/bin"})
+    assert done.stdout.split() == ["True", "True"], done.stderr
