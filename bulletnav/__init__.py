@@ -19,7 +19,8 @@ The Python API (api.py), loaded on first use so that `import bulletnav` stays li
 from bulletnav.runner.gym_registration import register_when_gymnasium_loads
 
 __version__ = "0.1.0"
-API = ("EpisodeOptions", "EpisodeSummary", "episode_steps", "load_world", "run_episode")  # from api.py
+API = ("EpisodeOptions", "EpisodeSummary", "episode_steps", "load_world", "run_episode",  # from api.py
+       "Robot", "Dynamics", "Sonar", "Pose")
 
 
 def __getattr__(name: str) -> object:

@@ -8,7 +8,8 @@
 `navigator` is a built-in name ("context", "vfh", ...), a "module:Class" spec, or an
 object that follows the Navigator protocol (docs/spec.md 7); `config` is an
 EpisodeOptions (robot, dynamics, sonar, seed, ...; its navigator is replaced by
-`navigator`). Every episode here is the one the commands run: same seed, same bytes.
+`navigator`; its choices are the StrEnums Robot, Dynamics, Sonar and Pose, or their
+strings). Every episode here is the one the commands run: same seed, same bytes.
 bulletnav/__init__.py imports this module on first use, so `import bulletnav` stays light.
 """
 from __future__ import annotations
@@ -27,9 +28,10 @@ from bulletnav.core.world.model import World
 from bulletnav.navigators.base import Navigator
 from bulletnav.navigators.registry import adopt
 from bulletnav.runner import episode as _episode
-from bulletnav.runner.options import EpisodeOptions
+from bulletnav.runner.options import Dynamics, EpisodeOptions, Pose, Robot, Sonar
 
-__all__ = ["EpisodeOptions", "EpisodeSummary", "episode_steps", "load_world", "run_episode"]
+__all__ = ["Dynamics", "EpisodeOptions", "EpisodeSummary", "Pose", "Robot", "Sonar", "episode_steps", "load_world",
+           "run_episode"]
 
 
 @dataclass(frozen=True)

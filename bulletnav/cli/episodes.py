@@ -34,7 +34,7 @@ from bulletnav.cli.common import (
     writable_path,
 )
 from bulletnav.cli.eval_suite import load_suite, suite_document
-from bulletnav.core.params import CONTEXT_STEP, CONTROL_DT, REACTIVE_STEP, TRICYCLE_SPEED
+from bulletnav.core.params import CONTEXT_STEP, REACTIVE_STEP
 from bulletnav.core.robot.kinematics import TricycleParams
 from bulletnav.core.sonar.model import MAX_MULTIPATH
 from bulletnav.core.world.loader import load_world, world_path
@@ -89,8 +89,9 @@ def check_navigator(name: str, robot: str, names: tuple[str, ...]) -> None:
 
 def add_nav_options(parser: argparse.ArgumentParser) -> None:
     """NAV-OPTIONS of docs/spec.md §2.4, plus the step budget and control period."""
-    defaults = {"robot": "tricycle", "dynamics": "bullet", "sonar": "realistic", "pose": None}
-    add_navigator(parser, NAVIGATORS, "context", NAVIGATOR_NOTE)
+    base = EpisodeOptions()  # the defaults live in EpisodeOptions only
+    defaults = {"robot": base.robot, "dynamics": base.dynamics, "sonar": base.sonar, "pose": base.pose or None}
+    add_navigator(parser, NAVIGATORS, base.navigator, NAVIGATOR_NOTE)
     for name, choices in list(NAV_CHOICES.items())[1:]:
         parser.add_argument(f"--{name}", choices=choices, default=defaults[name],
                             help=f"default {defaults[name] or 'odometry for the tricycle, truth for the point robot'}")
@@ -98,15 +99,15 @@ def add_nav_options(parser: argparse.ArgumentParser) -> None:
                         help="weights file (default: the shipped ones for navigator and robot)")
     add_variant(parser)
     add_urdf(parser)
-    parser.add_argument("--multipath", type=nonneg_int, default=2, metavar="N",
+    parser.add_argument("--multipath", type=nonneg_int, default=base.multipath, metavar="N",
                         help=f"specular bounces the realistic sonar traces, 0..{MAX_MULTIPATH} "
-                             "(default 2; 0 = first hits only)")
+                             f"(default {base.multipath}; 0 = first hits only)")
     parser.add_argument("--max-steps", type=nonneg_int, default=0, metavar="N",
                         help="step budget (default 4 x the direct route + 50 steps)")
-    parser.add_argument("--dt", type=positive_float, default=CONTROL_DT, metavar="S",
-                        help=f"tricycle control period [s] (default {CONTROL_DT:g})")
-    parser.add_argument("--speed", type=positive_float, default=TRICYCLE_SPEED, metavar="M/S",
-                        help=f"tricycle speed [m/s] (default {TRICYCLE_SPEED:g})")
+    parser.add_argument("--dt", type=positive_float, default=base.dt, metavar="S",
+                        help=f"tricycle control period [s] (default {base.dt:g})")
+    parser.add_argument("--speed", type=positive_float, default=base.speed, metavar="M/S",
+                        help=f"tricycle speed [m/s] (default {base.speed:g})")
     parser.add_argument("--step", type=positive_float, default=None, metavar="M",
                         help=f"point robot step [m] (default {REACTIVE_STEP:g} reactive, "
                              f"{CONTEXT_STEP:g} for the others)")

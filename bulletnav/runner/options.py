@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, replace
+from enum import StrEnum
 
 from bulletnav.core.params import CONTROL_DT, POINT_RADIUS, ROBOT_KINDS, TRICYCLE_SPEED
 from bulletnav.core.robot.kinematics import TricycleParams
@@ -26,11 +27,34 @@ from bulletnav.navigators.registry import external, loads_weights, navigator_nam
 from bulletnav.nets.weights import SHIPPED
 
 NAVIGATORS = navigator_names(first="context")  # the registered ones, the default first
-ROBOTS = ROBOT_KINDS
 
-DYNAMICS = ("kinematic", "bullet")
-SONARS = ("ideal", "realistic", "rules", "webots")  # core/sonar/model.py: what each one is
-POSES = ("truth", "odometry")
+
+class Robot(StrEnum):
+    POINT = "point"
+    TRICYCLE = "tricycle"
+
+
+class Dynamics(StrEnum):
+    KINEMATIC = "kinematic"
+    BULLET = "bullet"  # the tricycle's URDF in PyBullet
+
+
+class Sonar(StrEnum):  # core/sonar/model.py: what each one is
+    IDEAL = "ideal"
+    REALISTIC = "realistic"
+    RULES = "rules"
+    WEBOTS = "webots"
+
+
+class Pose(StrEnum):  # what the navigator is told
+    TRUTH = "truth"
+    ODOMETRY = "odometry"
+
+
+# the choices, in the order of the help (each member is equal to its string)
+ROBOTS, DYNAMICS, SONARS, POSES = tuple(Robot), tuple(Dynamics), tuple(Sonar), tuple(Pose)
+assert ROBOTS == ROBOT_KINDS  # core/params names the robot kinds for the core layer
+CHOICES = {"robot": Robot, "dynamics": Dynamics, "sonar": Sonar, "pose": Pose}  # field -> its StrEnum
 BUDGET_FACTOR = 4.0
 BUDGET_SLACK = 50  # [steps]
 MAX_STEPS = 1_000_000  # --max-steps and the computed budget
@@ -71,10 +95,12 @@ class EpisodeOptions:
             if getattr(self, name) not in allowed:
                 raise ValueError(f"--{name}: must be one of {', '.join(allowed)}, "
                                  f"got {getattr(self, name)!r}")
+            object.__setattr__(self, name, str(CHOICES[name](getattr(self, name)).value))  # Sonar.IDEAL -> "ideal"
         if self.navigator not in NAVIGATORS:
             self._check_external()
         if self.pose not in ("",) + POSES:
             raise ValueError(f"--pose: must be one of {', '.join(POSES)}, got {self.pose!r}")
+        object.__setattr__(self, "pose", str(self.pose and Pose(self.pose).value))
         if self.navigator == "reactive" and self.robot != "point":
             raise ValueError("--navigator reactive: the 24-6-12 net drives the point robot only "
                              "(use --robot point)")
