@@ -133,3 +133,15 @@ def test_an_edited_navigator_is_not_resumed_from_an_old_results_file(mymod, tmp_
     assert cli(argv) == 0 and "resumed 9 of 9" in capfd.readouterr().err
     (mymod / "mymod.py").write_text(textwrap.dedent(MODULE) + "\n# edited\n")
     assert cli(argv) == 0 and "resumed" not in capfd.readouterr().err
+
+
+def test_a_dask_worker_process_resolves_your_navigator_itself(mymod, capfd):
+    distributed = pytest.importorskip("distributed")
+    with distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=True, dashboard_address=":0",
+                                  protocol="tcp", host="127.0.0.1") as cluster:
+        code = cli(["eval", "sim-1-scatter", "--navigator", "mymod:Straight", "--robot", "point", *FAST,
+                    "--scheduler", cluster.scheduler_address, "--json"])
+    out, err = capfd.readouterr()
+    assert code == 0, err
+    doc = json.loads(out)
+    assert doc["errors"] == 0 and doc["runs"] == 9 and doc["options"]["navigator"] == "mymod:Straight"
