@@ -20,17 +20,18 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
-from bulletnav.core.interfaces import StepRecord
+from bulletnav.core.interfaces import Observation, PointCommand, StepRecord, TricycleCommand
 from bulletnav.core.metrics import OUTCOMES
 from bulletnav.core.world.loader import load_world as _load_file
 from bulletnav.core.world.loader import world_path
-from bulletnav.core.world.model import World
+from bulletnav.core.world.model import Task, World
 from bulletnav.navigators.base import Navigator
 from bulletnav.navigators.registry import adopt
 from bulletnav.runner import episode as _episode
 from bulletnav.runner.options import Dynamics, EpisodeOptions, Pose, Robot, Sonar
 
-__all__ = ["Dynamics", "EpisodeOptions", "EpisodeSummary", "Pose", "Robot", "Sonar", "episode_steps", "load_world",
+__all__ = ["Dynamics", "EpisodeOptions", "EpisodeSummary", "Navigator", "Observation", "PointCommand", "Pose",
+           "Robot", "Sonar", "StepRecord", "Task", "TricycleCommand", "World", "episode_steps", "load_world",
            "run_episode"]
 
 

@@ -9,6 +9,7 @@ from pathlib import Path
 import pytest
 
 import bulletnav
+import bulletnav.api
 from bulletnav.core.world.loader import load_world
 from bulletnav.resources import worlds_dir
 from exit_code import cli
@@ -78,3 +79,10 @@ def test_the_choices_are_str_enums_and_the_options_keep_plain_strings():
     assert type(opts.as_dict()["sonar"]) is str and tuple(bulletnav.Sonar) == ("ideal", "realistic", "rules", "webots")
     with pytest.raises(ValueError, match="--dynamics: must be one of kinematic, bullet"):
         bulletnav.EpisodeOptions(dynamics="ode")
+
+
+def test_every_name_of_the_front_door_is_there():
+    assert set(bulletnav.API) == set(bulletnav.api.__all__)
+    assert all(getattr(bulletnav, name) is getattr(bulletnav.api, name) for name in bulletnav.API)
+    with pytest.raises(AttributeError, match="no attribute 'Nope'"):
+        bulletnav.Nope  # noqa: B018
