@@ -34,13 +34,15 @@ from bulletnav.cli.common import (
 from bulletnav.cli.eval_suite import load_suite, suite_document
 from bulletnav.cli.outputs import RUN_BYTES, output_dir, planned_dir, recording_room, writable_path
 from bulletnav.core.mapping.grid import check_map_budget as check_map_budget_of
-from bulletnav.core.params import CONTEXT_STEP, CONTROL_DT, REACTIVE_STEP, TRICYCLE_SPEED
+from bulletnav.core.params import CONTEXT_STEP, REACTIVE_STEP
 from bulletnav.core.robot.kinematics import TricycleParams
 from bulletnav.core.sonar.model import MAX_MULTIPATH
-from bulletnav.core.world.loader import load_world
+from bulletnav.core.world.loader import load_world, world_path
 from bulletnav.errors import UserError
+from bulletnav.navigators.plugins import GROUP
 from bulletnav.navigators.registry import (
     build_navigator,
+    is_builtin,
     label,
     loads_weights,
     navigator_names,
@@ -48,7 +50,6 @@ from bulletnav.navigators.registry import (
     weight_navigators,
 )
 from bulletnav.nets.weights import SHIPPED
-from bulletnav.resources import worlds_dir
 from bulletnav.runner import campaign
 from bulletnav.runner.campaign import summarize, write_overview
 from bulletnav.runner.episode import run_episode
@@ -63,30 +64,51 @@ WORLD_HELP = "a world file (.toml), or the name of a shipped world such as lab-1
 NAVIGATOR_NOTE = "".join(f"; {label(n)}: plans on the world's true map and follows the true pose"
                          for n in NAVIGATORS if n not in navigator_names(privileged=False))
 LAB_NAVIGATORS = navigator_names("tricycle", first="context")  # the lab drives the tricycle
+# the built-in choices; --navigator also takes a module:Class (add_navigator), so argparse checks the others only
 NAV_CHOICES = {"navigator": NAVIGATORS, "robot": ROBOTS, "dynamics": DYNAMICS, "sonar": SONARS, "pose": POSES}
+
+
+def add_navigator(parser: argparse.ArgumentParser, names: tuple[str, ...], default: str, note: str = "") -> None:
+    """--navigator NAME: a built-in among `names`, or one from outside (navigators/plugins.py),
+    checked by check_navigator in the handler (its module is imported only then)."""
+    parser.add_argument("--navigator", default=default, metavar="NAME",
+                        help=f"one of {', '.join(names)} (default {default}{note}); or your own: "
+                             f"module:Class importable from PYTHONPATH, or the name of an installed "
+                             f"{GROUP} entry point (docs/spec.md 7)")
+
+
+def check_navigator(name: str, robot: str, names: tuple[str, ...]) -> None:
+    """UserError unless `name` is a built-in among `names` or a navigator from outside that
+    resolves and drives `robot` (one line, before PyBullet starts)."""
+    if is_builtin(name) and name not in names:
+        raise UserError(f"--navigator {name}: must be one of {', '.join(names)}, or module:Class")
+    try:
+        EpisodeOptions(navigator=name, robot=robot)
+    except ValueError as err:
+        raise UserError(str(err)) from None
 
 
 def add_nav_options(parser: argparse.ArgumentParser) -> None:
     """NAV-OPTIONS of docs/spec.md §2.4, plus the step budget and control period."""
-    defaults = {"navigator": "context", "robot": "tricycle", "dynamics": "bullet",
-                "sonar": "realistic", "pose": None}
-    for name, choices in NAV_CHOICES.items():
+    base = EpisodeOptions()  # the defaults live in EpisodeOptions only
+    defaults = {"robot": base.robot, "dynamics": base.dynamics, "sonar": base.sonar, "pose": base.pose or None}
+    add_navigator(parser, NAVIGATORS, base.navigator, NAVIGATOR_NOTE)
+    for name, choices in list(NAV_CHOICES.items())[1:]:
         parser.add_argument(f"--{name}", choices=choices, default=defaults[name],
-                            help=f"default {defaults[name] or 'odometry for the tricycle, truth for the point robot'}"
-                            + (NAVIGATOR_NOTE if name == "navigator" else ""))
+                            help=f"default {defaults[name] or 'odometry for the tricycle, truth for the point robot'}")
     parser.add_argument("--model", metavar="FILE", default="",
                         help="weights file (default: the shipped ones for navigator and robot)")
     add_variant(parser)
     add_urdf(parser)
-    parser.add_argument("--multipath", type=nonneg_int, default=2, metavar="N",
+    parser.add_argument("--multipath", type=nonneg_int, default=base.multipath, metavar="N",
                         help=f"specular bounces the realistic sonar traces, 0..{MAX_MULTIPATH} "
-                             "(default 2; 0 = first hits only)")
+                             f"(default {base.multipath}; 0 = first hits only)")
     parser.add_argument("--max-steps", type=nonneg_int, default=0, metavar="N",
                         help="step budget (default 4 x the direct route + 50 steps)")
-    parser.add_argument("--dt", type=positive_float, default=CONTROL_DT, metavar="S",
-                        help=f"tricycle control period [s] (default {CONTROL_DT:g})")
-    parser.add_argument("--speed", type=positive_float, default=TRICYCLE_SPEED, metavar="M/S",
-                        help=f"tricycle speed [m/s] (default {TRICYCLE_SPEED:g})")
+    parser.add_argument("--dt", type=positive_float, default=base.dt, metavar="S",
+                        help=f"tricycle control period [s] (default {base.dt:g})")
+    parser.add_argument("--speed", type=positive_float, default=base.speed, metavar="M/S",
+                        help=f"tricycle speed [m/s] (default {base.speed:g})")
     parser.add_argument("--step", type=positive_float, default=None, metavar="M",
                         help=f"point robot step [m] (default {REACTIVE_STEP:g} reactive, "
                              f"{CONTEXT_STEP:g} for the others)")
@@ -128,8 +150,7 @@ def register(sub) -> None:
     lab = sub.add_parser("lab", help="the paper's laboratory experiment (section 6), headless")
     lab.add_argument("--out", metavar="DIR", default="out/lab",
                      help="folder for per-run results and the summary (default out/lab)")
-    lab.add_argument("--navigator", choices=LAB_NAVIGATORS, default="context",
-                     help="the tricycle's navigator (default context: the shipped 36-18-7 net)" + NAVIGATOR_NOTE)
+    add_navigator(lab, LAB_NAVIGATORS, "context", ": the shipped 36-18-7 net, on the tricycle" + NAVIGATOR_NOTE)
     lab.add_argument("--model", metavar="FILE", default="", help="tricycle weights (default shipped)")
     _add_fresh(lab, f"--out's {RESULTS_NAME}")
     add_urdf(lab)
@@ -191,13 +212,10 @@ def _add_campaign_options(parser) -> None:
 # ---- shared helpers (heavy layers imported inside) ---------------------------------
 
 def resolve_world_path(text: str) -> Path:
-    """A world file, or the name of a shipped world."""
-    p = Path(text)
-    if p.exists() and not p.is_dir():  # a FIFO or device too: the loader says why it is no world
+    """A world file, or the name of a shipped world (core/world/loader.world_path)."""
+    p = world_path(text)
+    if p.exists() and not p.is_dir():
         return p
-    shipped = worlds_dir() / f"{text}.toml"
-    if shipped.is_file():
-        return shipped
     raise UserError(f"{text}: no such world file (nor a shipped world of that name)")
 
 
@@ -338,6 +356,7 @@ def _lab(args) -> int:
     check_journal(journal, "--out")
     if args.record_dir:
         planned_dir(args.record_dir, "--record-dir", room=recording_room(runs))
+    check_navigator(args.navigator, "tricycle", LAB_NAVIGATORS)
     check_model_option(args.model, args.navigator)
     if args.model and args.recipe != DEFAULT_RECIPE:
         raise UserError(f"--recipe {args.recipe}: picks a shipped net; --model names another file")

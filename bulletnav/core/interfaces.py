@@ -53,6 +53,7 @@ class Observation(NamedTuple):
     goal_bearing: float  # [rad] goal direction relative to the robot heading
     pose: Pose2  # the believed pose (odometry or truth)
     goal: tuple[float, float]  # [m]
+    time: float = 0.0  # [s] of the episode at this step: k * dt for the tricycle, k for the point robot
 
 
 @dataclass(frozen=True)
@@ -83,6 +84,7 @@ class StepRecord:
     rays: SonarRays | None = None
     event: str = ""  # "", "collision", "goal", "failure"
     ghost: BoolArray | None = None  # (24,) bool: the sector's range is a ghost (over a mirror)
+    hit: str | None = None  # event "collision": the object touched ("box[2]", "wall", "mesh[0]")
 
 
 # ---- sector conventions shared by sonar, representations, teachers and nets ----

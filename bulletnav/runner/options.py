@@ -18,19 +18,43 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, replace
+from enum import StrEnum
 
 from bulletnav.core.params import CONTROL_DT, MAX_SEED, POINT_RADIUS, ROBOT_KINDS, TRICYCLE_SPEED
 from bulletnav.core.robot.kinematics import TricycleParams
 from bulletnav.core.sonar.model import MAX_MULTIPATH, SonarConfig
-from bulletnav.navigators.registry import loads_weights, navigator_names, point_step
+from bulletnav.navigators.registry import external, loads_weights, navigator_names, point_step
 from bulletnav.nets.weights import SHIPPED
 
 NAVIGATORS = navigator_names(first="context")  # the registered ones, the default first
-ROBOTS = ROBOT_KINDS
 
-DYNAMICS = ("kinematic", "bullet")
-SONARS = ("ideal", "realistic", "rules", "webots")  # core/sonar/model.py: what each one is
-POSES = ("truth", "odometry")
+
+class Robot(StrEnum):
+    POINT = "point"
+    TRICYCLE = "tricycle"
+
+
+class Dynamics(StrEnum):
+    KINEMATIC = "kinematic"
+    BULLET = "bullet"  # the tricycle's URDF in PyBullet
+
+
+class Sonar(StrEnum):  # core/sonar/model.py: what each one is
+    IDEAL = "ideal"
+    REALISTIC = "realistic"
+    RULES = "rules"
+    WEBOTS = "webots"
+
+
+class Pose(StrEnum):  # what the navigator is told
+    TRUTH = "truth"
+    ODOMETRY = "odometry"
+
+
+# the choices, in the order of the help (each member is equal to its string)
+ROBOTS, DYNAMICS, SONARS, POSES = tuple(Robot), tuple(Dynamics), tuple(Sonar), tuple(Pose)
+assert ROBOTS == ROBOT_KINDS  # core/params names the robot kinds for the core layer
+CHOICES = {"robot": Robot, "dynamics": Dynamics, "sonar": Sonar, "pose": Pose}  # field -> its StrEnum
 BUDGET_FACTOR = 4.0
 BUDGET_SLACK = 50  # [steps]
 MAX_STEPS = 1_000_000  # --max-steps and the computed budget
@@ -67,13 +91,16 @@ class EpisodeOptions:
     multipath: int = 2  # specular bounces the realistic (acoustic) sonar traces; 0 = first hits only
 
     def __post_init__(self) -> None:
-        for name, allowed in (("navigator", NAVIGATORS), ("robot", ROBOTS),
-                              ("dynamics", DYNAMICS), ("sonar", SONARS)):
+        for name, allowed in (("robot", ROBOTS), ("dynamics", DYNAMICS), ("sonar", SONARS)):
             if getattr(self, name) not in allowed:
                 raise ValueError(f"--{name}: must be one of {', '.join(allowed)}, "
                                  f"got {getattr(self, name)!r}")
+            object.__setattr__(self, name, str(CHOICES[name](getattr(self, name)).value))  # Sonar.IDEAL -> "ideal"
+        if self.navigator not in NAVIGATORS:
+            self._check_external()
         if self.pose not in ("",) + POSES:
             raise ValueError(f"--pose: must be one of {', '.join(POSES)}, got {self.pose!r}")
+        object.__setattr__(self, "pose", str(self.pose and Pose(self.pose).value))
         if self.navigator == "reactive" and self.robot != "point":
             raise ValueError("--navigator reactive: the 24-6-12 net drives the point robot only "
                              "(use --robot point)")
@@ -102,6 +129,14 @@ class EpisodeOptions:
             value = getattr(self, name)
             if not (math.isfinite(value) and 0 <= value <= 90):
                 raise ValueError(f"--{name.replace('_', '-')}: must lie in [0, 90] deg, got {value}")
+
+    def _check_external(self) -> None:
+        """A navigator from outside (navigators/plugins.py): it resolves (its module is imported
+        here, once per process) and drives this robot."""
+        regs = external(self.navigator)  # ValueError: not a built-in, a module:Class nor an entry point
+        if self.robot not in regs:
+            raise ValueError(f"--navigator {self.navigator}: drives the {' and '.join(regs)} robot only "
+                             f"(its class's robots), not the {self.robot}")
 
     def _check_variant(self) -> None:
         """A shipped net of the kind this navigator runs on this robot, and no --model beside it."""
