@@ -136,10 +136,30 @@ def test_an_edited_mesh_file_is_another_world_for_the_results_file(tmp_path):
     assert Job(load_world(path), 0, EpisodeOptions()).key != first
 
 
-def test_tools_make_meshes_reproduces_the_shipped_files():
+def _make_meshes():
     spec = importlib.util.spec_from_file_location("make_meshes", worlds_dir().parent / "tools" / "make_meshes.py")
     module = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(module)
+    return module
+
+
+def test_tools_make_meshes_reproduces_the_shipped_files():
+    module = _make_meshes()
     assert module.main(["--check"]) == 0
     for name, (make, title) in module.MESHES.items():
         assert module.obj_text(make(), title) == (worlds_dir() / "meshes" / name).read_text()
+
+
+@pytest.mark.parametrize("name", ["chair.obj", "table.obj"])
+def test_the_obj_depends_on_the_surface_not_on_its_triangles(name):
+    """Issue 24: another engine version's triangles (each face split in four, faces
+    shuffled and rotated) and float noise (10 nm) give the same bytes."""
+    module = _make_meshes()
+    make, title = module.MESHES[name]
+    mesh = make().subdivide()
+    order = np.random.default_rng(0).permutation(len(mesh.faces))
+    other = trimesh.Trimesh(mesh.vertices + 1e-8, np.roll(mesh.faces[order], 1, axis=1), process=False)
+    text = (worlds_dir() / "meshes" / name).read_text()
+    assert module.obj_text(other, title) == text
+    shipped = trimesh.load(worlds_dir() / "meshes" / name, process=False)
+    assert module.obj_text(shipped, title) == text and shipped.is_volume
