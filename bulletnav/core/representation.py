@@ -46,6 +46,7 @@ from typing import cast
 import numpy as np
 
 from bulletnav.core.arrays import BoolArray, FloatArray, IntArray
+from bulletnav.core.batch import libm
 from bulletnav.core.geometry import wrap_angle
 from bulletnav.core.interfaces import DIRECTION_STEP, N_DIRECTIONS, N_SECTORS, STEER_ANGLES
 
@@ -78,7 +79,7 @@ def transform_ranges(ranges: FloatArray, goal_distance: float, max_range: float)
 # ---- codings ----------------------------------------------------------------
 
 def _gauss(d: FloatArray, sigma: float) -> FloatArray:
-    return np.exp(-0.5 * (d / sigma) ** 2)
+    return libm.exp(-0.5 * (d / sigma) ** 2)  # math's exp: numpy's differs by CPU (issue 24)
 
 
 def encode_direction(angle: float, sigma: float = SIGMA) -> FloatArray:

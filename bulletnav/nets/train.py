@@ -27,13 +27,16 @@ weights. bench/bench_train.py times both loops against the 2 s budget for
 """
 from __future__ import annotations
 
+import math
 import time
 from dataclasses import dataclass
-from typing import NamedTuple, cast
+from typing import NamedTuple
 
 import numpy as np
 import torch
 
+from bulletnav.core.fixed import dot_rows
+from bulletnav.nets import fixed
 from bulletnav.nets.measures import Errors, error_measures
 from bulletnav.nets.model import DTYPE, SigmoidMLP
 from bulletnav.nets.weights import TENSORS, FloatArray, NetWeights
@@ -117,6 +120,10 @@ class _FlatNet:
         self.p = self._views(self.theta, shapes, sizes)
         self.g = self._views(self.grad, shapes, sizes)
         self.x, self.t = torch.from_numpy(x), torch.from_numpy(t)
+        self.ones = torch.ones(len(x), 1, dtype=DTYPE)
+        xa = torch.cat([self.x, self.ones], 1)  # the inputs and a 1 for the bias
+        self.x_rows = fixed.split(xa, fixed.bits_for(xa.shape[1]))  # left factor: inner dim n_in + 1
+        self.x_cols = fixed.split(xa, fixed.bits_for(len(xa)))  # right factor: inner dim N
 
     @staticmethod
     def _views(flat: torch.Tensor, shapes: dict[str, tuple[int, ...]], sizes: list[int]) -> dict[str, torch.Tensor]:
@@ -124,16 +131,20 @@ class _FlatNet:
         return {n: part.view(shapes[n]) for n, part in zip(TENSORS, parts, strict=False)}
 
     def gradient(self) -> torch.Tensor:
-        """self.grad <- dE/dtheta summed over all patterns (backprop by hand)."""
-        p, g, x = self.p, self.g, self.x
-        h = torch.sigmoid(torch.addmm(p["b1"], x, p["w1"].T))
-        o = torch.sigmoid(torch.addmm(p["b2"], h, p["w2"].T))
+        """self.grad <- dE/dtheta summed over all patterns (backprop by hand), in
+        nets/fixed.py's products and sigmoid: the same bits on every CPU. Biases ride as
+        a last column of ones; the inputs' slices are cut once."""
+        p, g, n_h = self.p, self.g, self.p["b1"].shape[0]
+        h = fixed.sigmoid(fixed.mm(self.x_rows, torch.cat([p["w1"], p["b1"][:, None]], 1).T))
+        ha = torch.cat([h, self.ones], 1)
+        o = fixed.sigmoid(fixed.mm(ha, torch.cat([p["w2"], p["b2"][:, None]], 1).T))
         d2 = (o - self.t).mul_(o).mul_(1.0 - o)
-        d1 = torch.mm(d2, p["w2"]).mul_(h).mul_(1.0 - h)
-        torch.mm(d2.T, h, out=g["w2"])
-        torch.sum(d2, 0, out=g["b2"])
-        torch.mm(d1.T, x, out=g["w1"])
-        torch.sum(d1, 0, out=g["b1"])
+        d1 = fixed.mm(d2, p["w2"]).mul_(h).mul_(1.0 - h)
+        gw2, gw1 = fixed.mm(d2.T, ha), fixed.mm(d1.T, self.x_cols)
+        g["w2"].copy_(gw2[:, :n_h])
+        g["b2"].copy_(gw2[:, n_h])
+        g["w1"].copy_(gw1[:, :-1])
+        g["b1"].copy_(gw1[:, -1])
         return self.grad
 
     def weights(self, net: NetWeights) -> NetWeights:
@@ -172,7 +183,7 @@ class _LeanBpEpoch(_FlatNet):
             self.velocity = grad.clone()
         else:
             self.velocity.mul_(self.momentum).add_(grad)
-        self.theta.add_(self.velocity, alpha=-self.lr)
+        self.theta.sub_(self.velocity * self.lr)  # not add(alpha=): fused on some CPUs, not on others
 
 
 class _LeanBpStoch:
@@ -192,24 +203,21 @@ class _LeanBpStoch:
         self.ha = np.ones(self.h + 1)
 
     @staticmethod
-    def _sigmoid_(z: FloatArray) -> FloatArray:
-        np.negative(z, out=z)
-        np.exp(z, out=z)
-        z += 1.0
-        return cast("FloatArray", np.reciprocal(z, out=z))
+    def _sigmoid(z: FloatArray) -> FloatArray:
+        """1 / (1 + e^-z) by Python's math (the C library): numpy's exp runs a different
+        SIMD implementation per CPU. e^-z overflows below -709: the sigmoid is 0 there."""
+        return np.array([1.0 / (1.0 + math.exp(-v)) if v > -709.0 else 0.0 for v in z.tolist()])
 
     def epoch(self) -> None:
-        with np.errstate(over="ignore"):  # e^-z = inf for very negative z: the sigmoid is 0, right
-            self._epoch()
-
-    def _epoch(self) -> None:
+        """One pass in dataset order; products in core/fixed.py's fixed order (BLAS's gemv
+        sums in an order that depends on its CPU kernel)."""
         w1, w2, ha, h_n = self.w1, self.w2, self.ha, self.h
         for xp, tp in zip(self.x, self.t, strict=False):
-            h = self._sigmoid_(w1 @ xp)
+            h = self._sigmoid(dot_rows(w1, xp))
             ha[:h_n] = h
-            o = self._sigmoid_(w2 @ ha)
+            o = self._sigmoid(dot_rows(w2, ha))
             d2 = (o - tp) * o * (1.0 - o)
-            d1 = (d2 @ w2[:, :h_n]) * h * (1.0 - h)
+            d1 = dot_rows(w2[:, :h_n].T, d2) * h * (1.0 - h)
             self._update(np.multiply.outer(d1, xp), np.multiply.outer(d2, ha))
 
     def _update(self, g1: FloatArray, g2: FloatArray) -> None:

@@ -23,6 +23,7 @@ import numpy.typing as npt
 from safetensors import SafetensorError
 from safetensors.numpy import load, save
 
+from bulletnav.core import fixed
 from bulletnav.core.interfaces import N_DIRECTIONS, N_SECTORS, STEER_ANGLES
 from bulletnav.errors import UserError
 from bulletnav.fileio import atomic_write_bytes, read_input_bytes
@@ -93,11 +94,6 @@ class NetSpec:
         return {"w1": (h, self.n_in), "b1": (h,), "w2": (self.n_out, h), "b2": (self.n_out,)}
 
 
-def _sigmoid(z: FloatArray) -> FloatArray:
-    """1 / (1 + e^-z) written with tanh: no overflow warning for large |z|."""
-    return 0.5 + 0.5 * np.tanh(0.5 * z)
-
-
 @dataclass(frozen=True)
 class NetWeights:
     """One trained (or initial) net: numpy weights plus its metadata."""
@@ -117,25 +113,11 @@ class NetWeights:
                 raise ValueError(f"{name} holds non-finite values")
 
     def forward(self, x: FloatArray) -> FloatArray:
-        """Output activations for one input (n_in,) or a batch (N, n_in)."""
-        if x.ndim == 1:
-            return self._forward1(x)
-        h = _sigmoid(x @ self.w1.T + self.b1)
-        return _sigmoid(h @ self.w2.T + self.b2)
-
-    def _forward1(self, x: FloatArray) -> FloatArray:
-        """One input with the sigmoid's constants folded into the weights
-        (sigmoid(z) = 1/2 + tanh(z/2)/2): 8 numpy calls, a few microseconds."""
-        fast: tuple[FloatArray, FloatArray, FloatArray, FloatArray] | None = self.__dict__.get("_fast")
-        if fast is None:
-            a, av = 0.5 * self.w1, 0.5 * self.b1
-            b, bv = 0.25 * self.w2, 0.25 * self.w2.sum(axis=1) + 0.5 * self.b2
-            fast = self.__dict__["_fast"] = (a, av, b, bv)
-        a, av, b, bv = fast
-        v = np.tanh(b @ np.tanh(a @ x + av) + bv)
-        v *= 0.5
-        v += 0.5
-        return v
+        """Output activations for one input (n_in,) or a batch (N, n_in); each row gets the
+        same bits either way and on every CPU (core/fixed.py: fixed-order sums, exp from
+        IEEE basic operations)."""
+        h = fixed.sigmoid(fixed.dot_rows(self.w1, x) + self.b1)
+        return fixed.sigmoid(fixed.dot_rows(self.w2, h) + self.b2)
 
     def tensors(self) -> dict[str, FloatArray]:
         return {name: np.ascontiguousarray(getattr(self, name), dtype=np.float64) for name in TENSORS}

@@ -36,6 +36,7 @@ from bulletnav.core.robot.kinematics import TricycleParams
 from bulletnav.core.world.model import World
 from bulletnav.navigators.neural import ContextNetNavigator, ReactiveNetNavigator, TricycleNetNavigator
 from bulletnav.navigators.registry import build_navigator
+from bulletnav.nets.weights import NetWeights
 from bulletnav.runner.episode import run_constants, run_document
 from bulletnav.runner.options import EpisodeOptions
 from bulletnav.runner.rig import rig_config, tricycle_footprint
@@ -54,25 +55,17 @@ def batchable(options: EpisodeOptions) -> bool:
 
 @dataclass(frozen=True)
 class Forward:
-    """A net's forward pass on (N, n_in) rows, with the constants folded as NetWeights._forward1
-    (sigmoid(z) = 1/2 + tanh(z/2)/2), so each row computes what the per-episode pass does."""
-    a: np.ndarray  # (1, H, n_in)
-    av: np.ndarray  # (H,)
-    b: np.ndarray  # (1, n_out, H)
-    bv: np.ndarray  # (n_out,)
+    """A net's forward pass on (N, n_in) rows: NetWeights.forward, which gives each row the
+    bits the per-episode pass gives it (core/fixed.py's fixed-order sums)."""
+    net: NetWeights
 
     @staticmethod
     def of(nav: ReactiveNetNavigator | ContextNetNavigator) -> Forward:
-        n = nav.net
-        return Forward((0.5 * n.w1)[None], 0.5 * n.b1, (0.25 * n.w2)[None], 0.25 * n.w2.sum(axis=1) + 0.5 * n.b2)
+        return Forward(nav.net)
 
     def __call__(self, x: np.ndarray) -> np.ndarray:
-        """(N, n_out) from (N, n_in). A stacked matmul runs one matrix-vector product per row,
-        the same sums as the per-episode pass (one (N, n_in) @ (n_in, H) product sums in
-        another order and differs in the last bit on about 1 % of entries)."""
-        h = np.tanh(np.matmul(self.a, x[:, :, None])[..., 0] + self.av)
-        v = np.tanh(np.matmul(self.b, h[:, :, None])[..., 0] + self.bv)
-        return 0.5 * v + 0.5
+        """(N, n_out) from (N, n_in)."""
+        return self.net.forward(x)
 
 
 @dataclass

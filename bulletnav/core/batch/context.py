@@ -10,6 +10,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from bulletnav.core.arrays import BoolArray, FloatArray, IntArray
+from bulletnav.core.batch import libm
 from bulletnav.core.geometry import wrap_angle
 from bulletnav.core.interfaces import DIRECTION_STEP, N_DIRECTIONS, STEER_ANGLES
 from bulletnav.core.representation import ALPHA, DIRECTION_ANGLES, SIGMA
@@ -25,7 +26,7 @@ def transform_ranges(ranges: FloatArray, goal_distance: FloatArray, max_range: f
 def encode_direction(angle: FloatArray) -> FloatArray:
     """(N, 12) Gaussians peaked on goal-frame angles (N,) [rad], circular distance."""
     d = wrap_angle(DIRECTION_ANGLES[None, :] - angle[:, None])
-    out: FloatArray = np.exp(-0.5 * (d / SIGMA) ** 2)
+    out: FloatArray = libm.exp(-0.5 * (d / SIGMA) ** 2)  # as core/representation.py's
     return out
 
 

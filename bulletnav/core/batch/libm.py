@@ -23,5 +23,11 @@ def hypot(x: FloatArray, y: FloatArray) -> FloatArray:
     return np.array([math.hypot(a, b) for a, b in zip(x.tolist(), y.tolist(), strict=True)], float)
 
 
+def exp(x: FloatArray) -> FloatArray:
+    """numpy's exp runs AVX-512 (SVML), AVX2 or C-library code by CPU (issue 24)."""
+    x = np.asarray(x, float)
+    return np.array([math.exp(a) for a in x.ravel().tolist()], float).reshape(x.shape)
+
+
 def tan(x: FloatArray) -> FloatArray:
     return np.array([math.tan(a) for a in x.tolist()], float)
