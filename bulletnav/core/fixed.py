@@ -9,8 +9,10 @@ and an exponent put together from integer bits; each of those is exactly rounded
     exp(x) = 2^k * p(r),  k = rint(x / ln 2),  r = x - k ln 2 (ln 2 in two parts, Cody-Waite)
 
 with p the degree-13 Taylor polynomial of e^r on |r| <= ln(2)/2, by Horner (truncation
-4e-18 relative; measured error against math.exp <= 2 ulp). nets/fixed.py is the same
-sequence in torch; both take the constants from here.
+4e-18 relative; measured error against math.exp <= 1 ulp). nets/fixed.py is the same
+sequence in torch, for training's full-batch sigmoid; both take the constants from here.
+The numpy forward pass of one input is too small for it (call overhead): `sigmoid` uses
+math.exp, as core/batch/libm.py does for atan2, hypot and tan.
 """
 from __future__ import annotations
 
@@ -43,8 +45,21 @@ def exp(x: FloatArray) -> FloatArray:
 
 
 def sigmoid(z: FloatArray) -> FloatArray:
-    """1 / (1 + e^-z), the same bits on every CPU."""
-    out: FloatArray = 1.0 / (1.0 + exp(-np.asarray(z, np.float64)))
+    """1 / (1 + e^-z) elementwise by Python's math.exp (the C library; e^-z overflows
+    below -709: 0 there), for the nets' numpy forward pass: a few microseconds for one
+    input's 25 units where `exp` above takes ~30 numpy calls; a batch gets each row's bits."""
+    exp_ = math.exp
+    if z.ndim == 1:
+        return np.array([1.0 / (1.0 + exp_(-v)) if v > -709.0 else 0.0 for v in z.tolist()])
+    out = [1.0 / (1.0 + exp_(-v)) if v > -709.0 else 0.0 for v in z.ravel().tolist()]
+    return np.array(out, np.float64).reshape(z.shape)
+
+
+def rotate(points: FloatArray, c: FloatArray | float, s: FloatArray | float) -> FloatArray:
+    """points (..., 2) @ [[c, s], [-s, c]] as x c - y s, x s + y c: two products and one sum
+    each, never fused (a BLAS kernel for this 2 x 2 product may fuse them or not by CPU)."""
+    x, y = points[..., 0], points[..., 1]
+    out: FloatArray = np.stack([x * c - y * s, x * s + y * c], axis=-1)
     return out
 
 
@@ -55,5 +70,5 @@ def dot_rows(w: FloatArray, x: FloatArray) -> FloatArray:
     sum in orders that depend on their CPU kernel and on the shapes)."""
     if x.ndim == 2 and len(x) > CHUNK:  # bound the (N, m, n) products' memory
         return np.concatenate([dot_rows(w, x[i:i + CHUNK]) for i in range(0, len(x), CHUNK)])
-    out: FloatArray = np.add.reduce(w * x[..., None, :], axis=-1)
+    out: FloatArray = np.add.reduce(w * (x if x.ndim == 1 else x[:, None, :]), axis=-1)
     return out

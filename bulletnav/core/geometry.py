@@ -15,6 +15,7 @@ from typing import Any, NamedTuple, TypeVar, overload
 import numpy as np
 import numpy.typing as npt
 
+from bulletnav.core import fixed
 from bulletnav.core.arrays import BoolArray, FloatArray, IntArray
 from bulletnav.core.world.model import World
 
@@ -194,7 +195,7 @@ def _sat_overlap(a: FloatArray, b: FloatArray) -> bool:
         edges = np.roll(poly, -1, axis=0) - poly
         for ex, ey in edges:
             axis = np.array([-ey, ex])
-            pa, pb = a @ axis, b @ axis
+            pa, pb = a[:, 0] * axis[0] + a[:, 1] * axis[1], b[:, 0] * axis[0] + b[:, 1] * axis[1]
             if pa.max() < pb.min() or pb.max() < pa.min():
                 return False
     return True
@@ -204,7 +205,7 @@ def _box_corners(shapes: Shapes2D, i: int) -> FloatArray:
     c, s = math.cos(shapes.box_yaw[i]), math.sin(shapes.box_yaw[i])
     hx, hy = shapes.box_half[i]
     local = np.array([(hx, hy), (-hx, hy), (-hx, -hy), (hx, -hy)])
-    corners: FloatArray = shapes.box_center[i] + local @ np.array([[c, s], [-s, c]])
+    corners: FloatArray = shapes.box_center[i] + fixed.rotate(local, c, s)
     return corners
 
 

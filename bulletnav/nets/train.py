@@ -27,7 +27,6 @@ weights. bench/bench_train.py times both loops against the 2 s budget for
 """
 from __future__ import annotations
 
-import math
 import time
 from dataclasses import dataclass
 from typing import NamedTuple
@@ -35,7 +34,7 @@ from typing import NamedTuple
 import numpy as np
 import torch
 
-from bulletnav.core.fixed import dot_rows
+from bulletnav.core.fixed import dot_rows, sigmoid
 from bulletnav.nets import fixed
 from bulletnav.nets.measures import Errors, error_measures
 from bulletnav.nets.model import DTYPE, SigmoidMLP
@@ -202,20 +201,14 @@ class _LeanBpStoch:
         self.t, self.lr, self.momentum = t, config.lr, config.momentum
         self.ha = np.ones(self.h + 1)
 
-    @staticmethod
-    def _sigmoid(z: FloatArray) -> FloatArray:
-        """1 / (1 + e^-z) by Python's math (the C library): numpy's exp runs a different
-        SIMD implementation per CPU. e^-z overflows below -709: the sigmoid is 0 there."""
-        return np.array([1.0 / (1.0 + math.exp(-v)) if v > -709.0 else 0.0 for v in z.tolist()])
-
     def epoch(self) -> None:
         """One pass in dataset order; products in core/fixed.py's fixed order (BLAS's gemv
         sums in an order that depends on its CPU kernel)."""
         w1, w2, ha, h_n = self.w1, self.w2, self.ha, self.h
         for xp, tp in zip(self.x, self.t, strict=False):
-            h = self._sigmoid(dot_rows(w1, xp))
+            h = sigmoid(dot_rows(w1, xp))
             ha[:h_n] = h
-            o = self._sigmoid(dot_rows(w2, ha))
+            o = sigmoid(dot_rows(w2, ha))
             d2 = (o - tp) * o * (1.0 - o)
             d1 = dot_rows(w2[:, :h_n].T, d2) * h * (1.0 - h)
             self._update(np.multiply.outer(d1, xp), np.multiply.outer(d2, ha))

@@ -19,7 +19,7 @@ from dataclasses import dataclass, fields, is_dataclass
 
 import numpy as np
 
-from bulletnav.core import metrics
+from bulletnav.core import fixed, metrics
 from bulletnav.core.batch import context as bctx
 from bulletnav.core.batch import libm
 from bulletnav.core.batch.motion import TricycleBatch
@@ -230,8 +230,7 @@ class BatchRunner:
             f.min_clear = np.minimum(f.min_clear, now)
             return
         c, s = np.cos(f.pose[:, 2]), np.sin(f.pose[:, 2])
-        rot = np.stack([np.stack([c, s], axis=1), np.stack([-s, c], axis=1)], axis=1)  # (n, 2, 2)
-        pts = np.matmul(self.footprint[None], rot) + f.pose[:, None, :2]  # as footprint @ rot + (x, y)
+        pts = fixed.rotate(self.footprint[None], c[:, None], s[:, None]) + f.pose[:, None, :2]  # as the rig's
         anchor = f.pose[:, :2] + self.centre * np.stack([c, s], axis=1)  # the footprint's centre
         f.min_clear = lower_clearance(f.shapes, anchor, pts, self.reach, f.min_clear)
 

@@ -21,6 +21,7 @@ from typing import Protocol
 import numpy as np
 import numpy.typing as npt
 
+from bulletnav.core import fixed
 from bulletnav.core.geometry import Pose2, Shapes2D, clearance, rect_corners, wrap_angle
 from bulletnav.core.interfaces import Observation, PointCommand, Robot, TricycleCommand
 from bulletnav.core.params import POINT_RADIUS
@@ -140,7 +141,7 @@ class Rig:
         """True distance [m] from the robot's body to the nearest object."""
         pose = self.robot.true_pose()
         c, s = math.cos(pose.theta), math.sin(pose.theta)
-        pts = self.footprint @ np.array([[c, s], [-s, c]]) + (pose.x, pose.y)
+        pts = fixed.rotate(self.footprint, c, s) + (pose.x, pose.y)
         return max(0.0, float(clearance(self.shapes, pts).min()) - self.radius)
 
     def close(self) -> None:

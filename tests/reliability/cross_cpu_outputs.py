@@ -87,8 +87,23 @@ def small(out: Path) -> None:
         _cli(["train", "--net", kind, "--algo", "rprop", "--hidden", "18", "--epochs", "200", "--seed", "1",
               "--data", out / f"data-{kind}.npz", "--out", out / f"net-{kind}.safetensors"])
     _cli(["run", WORLD, "--navigator", "context", "--dynamics", "bullet", "--sonar", "realistic",
-          "--max-steps", "40", "--seed", "4", "--json"], out / "run.json", ok=(0, 1))
+          "--max-steps", "40", "--seed", "4", "--record", "run.rrd", "--json"], out / "run.json", ok=(0, 1))
+    recording_content(out / "run.rrd", out / "recording.txt")
     meshes(out)
+
+
+def recording_content(rrd: Path, text: Path) -> None:
+    """A recording's content: every chunk's entity and data without rerun's row ids (its
+    bytes hold time-based ids and a random store id: README "Recordings"); the .rrd goes."""
+    import rerun as rr
+
+    out = []
+    for chunk in rr.chunk.RrdReader(rrd).store().stream():
+        batch = chunk.to_record_batch()
+        keep = [n for n in batch.schema.names if n != "rerun.controls.RowId"]
+        out.append(repr((chunk.entity_path, [(n, batch.column(n).to_pylist()) for n in keep])))
+    text.write_text("\n".join(sorted(out)) + "\n")
+    rrd.unlink()
 
 
 def full(out: Path) -> None:

@@ -1,7 +1,7 @@
 """Same seed, same bytes, whatever vector extensions the CPU has (issue 24).
 
-Every promised output (datasets, the nets trained on them by each algorithm, a run,
-`world random`, the meshes of tools/make_meshes.py) is made twice in fresh processes by
+Every promised output (datasets, the nets trained on them by each algorithm, a run and
+its recording's content, `world random`, the meshes of tools/make_meshes.py) is made twice in fresh processes by
 cross_cpu_outputs.py: once as usual, once with torch's, numpy's, OpenBLAS's, MKL's and
 oneDNN's kernels narrowed to the oldest ones they have (cross_cpu_outputs.NARROWED). On an
 AVX-512 machine that is the AVX-512 code against SSE code, so a sum whose order follows the
@@ -46,7 +46,7 @@ def _compare(tmp_path: Path, *extra: str) -> tuple[dict[str, bytes], dict[str, b
 def test_every_promised_output_is_the_same_bytes_with_narrowed_vector_kernels(tmp_path):
     usual, _ = _compare(tmp_path)
     assert {"world.toml", "data-context.npz", "net-reactive-bpstoch.safetensors", "run.json",
-            "chair.obj"} <= set(usual)
+            "recording.txt", "chair.obj"} <= set(usual)
     assert all(len(blob) > 100 for blob in usual.values())
 
 

@@ -26,6 +26,7 @@ from typing import Any
 
 import numpy as np
 
+from bulletnav.core import fixed
 from bulletnav.core.arrays import FloatArray, IntArray
 from bulletnav.core.robot.kinematics import TricycleParams
 from bulletnav.core.world import fields as rules
@@ -51,8 +52,8 @@ def place_mesh(path: Path, file: str, center: tuple[float, float], scale: float 
     """The Mesh of one [[mesh]] entry; `path` is the file, `file` its name in the world file."""
     digest, local, faces = _read(path)
     c, s = math.cos(yaw), math.sin(yaw)
-    rot = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
-    vertices = (scale * local) @ rot.T + np.array([center[0], center[1], 0.0])
+    scaled = scale * local  # turned by yaw about z, without a BLAS product (core/fixed.py)
+    vertices = np.column_stack([fixed.rotate(scaled[:, :2], c, s) + center, scaled[:, 2]])
     vertices.flags.writeable = False
     outline = _cut(vertices, faces, sonar_plane())
     if not outline:
