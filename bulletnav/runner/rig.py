@@ -21,6 +21,7 @@ from typing import Protocol
 import numpy as np
 import numpy.typing as npt
 
+from bulletnav.core import fixed
 from bulletnav.core.geometry import Pose2, Shapes2D, nearest_clearance, nearest_shape, rect_corners, wrap_angle
 from bulletnav.core.interfaces import Observation, PointCommand, Robot, TricycleCommand
 from bulletnav.core.params import POINT_RADIUS
@@ -165,7 +166,7 @@ class Rig:
 def body_points(footprint: np.ndarray, pose: Pose2) -> np.ndarray:
     """A footprint's perimeter points (M, 2) [m] at pose, in the world frame."""
     c, s = math.cos(pose.theta), math.sin(pose.theta)
-    pts: np.ndarray = footprint @ np.array([[c, s], [-s, c]]) + (pose.x, pose.y)
+    pts: np.ndarray = fixed.rotate(footprint, c, s) + (pose.x, pose.y)  # not BLAS: the same bits on any CPU
     return pts
 
 
