@@ -2,7 +2,6 @@
 ghosts, the three models side by side)."""
 from __future__ import annotations
 
-import sys
 from pathlib import Path
 
 from bulletnav.cli.common import (
@@ -15,6 +14,7 @@ from bulletnav.cli.common import (
     emit_json,
     int_in,
     positive_float,
+    say,
     writable_path,
 )
 from bulletnav.cli.outputs import output_dir, planned_dir
@@ -84,11 +84,11 @@ def _study(args) -> int:
         atomic_write_bytes(out / f"{name}.{fmt}", data)
     if args.json:
         emit_json(doc)
-    _summary(doc, out)
+    _summary(doc, out, bool(args.json))
     return 0
 
 
-def _summary(doc: dict, out: Path) -> None:
+def _summary(doc: dict, out: Path, use_json: bool) -> None:
     w, t, g = doc["apparent_width_deg"], doc["true_width_deg"], doc["narrowest_free_gap_m"]
     lines = [f"apparent width [deg]  box: corrugated {w['box']['corrugated']:.1f}, smooth "
              f"{w['box']['smooth']:.1f} (true {t['box']:.1f}); cylinder: corrugated "
@@ -103,4 +103,4 @@ def _summary(doc: dict, out: Path) -> None:
              "box width at 1 m [deg] by model: " + "; ".join(
                  f"{k} {v['box']['corrugated']:.1f}/{v['box']['smooth']:.1f}" for k, v in doc["models"].items()),
              f"files in {out}/"]
-    sys.stderr.write("\n".join(lines) + "\n")
+    say("\n".join(lines), use_json)

@@ -13,7 +13,6 @@ prune: DIR --results FILE removes the tasks the oracle's runs did not succeed on
 from __future__ import annotations
 
 import argparse
-import sys
 from pathlib import Path
 
 from bulletnav.cli.common import (
@@ -25,6 +24,7 @@ from bulletnav.cli.common import (
     emit_json,
     plot_path,
     positive_int,
+    say,
 )
 from bulletnav.cli.outputs import output_dir, planned_dir
 from bulletnav.cli.suite_prune import add_prune
@@ -77,8 +77,8 @@ def make_command(args) -> int:
     atomic_write_text(out / "suite.csv", csv)
     means = tier_means(entries)
     n_tasks = sum(len(e.metrics) for e in entries)
-    sys.stderr.write(f"wrote {out}: {len(entries)} worlds, {n_tasks} tasks; mean difficulty by tier "
-                     + ", ".join(f"{t}: {m:.3f}" for t, m in means.items()) + "\n")
+    say(f"wrote {out}: {len(entries)} worlds, {n_tasks} tasks; mean difficulty by tier "
+        + ", ".join(f"{t}: {m:.3f}" for t, m in means.items()), bool(args.json))
     if args.json:
         emit_json({"out": str(out), "seed": args.seed, "worlds": len(entries), "tasks": n_tasks,
                    "tiers": {str(t): {"tasks": sum(len(e.metrics) for e in entries if e.tier == t),
@@ -92,7 +92,7 @@ def show_command(args) -> int:
     picked = first_worlds(Path(args.dir))
     from bulletnav.plots.suite import render_suite
     atomic_write_bytes(out, render_suite(picked, fmt=fmt))
-    sys.stderr.write(f"wrote {out}: {len(picked)} worlds\n")
+    say(f"wrote {out}: {len(picked)} worlds", bool(args.json))
     if args.json:
         emit_json({"dir": str(args.dir), "out": str(out), "format": fmt, "worlds": [w.name for _, _, w, _ in picked]})
     return 0
@@ -104,7 +104,7 @@ def plot_command(args) -> int:
     curves = success_curves([Path(p) for p in args.results])
     from bulletnav.plots.suite import render_success
     atomic_write_bytes(out, render_success(curves, fmt=fmt))
-    sys.stderr.write(f"wrote {out}: {len(curves)} curves\n")
+    say(f"wrote {out}: {len(curves)} curves", bool(args.json))
     if args.json:
         emit_json({"out": str(out), "format": fmt, "curves": [
             {"label": c[0], "difficulty": list(c[1]), "success": list(c[2]), "runs": list(c[3])} for c in curves]})

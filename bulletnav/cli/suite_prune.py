@@ -11,10 +11,9 @@ a second prune with the same FILE a no-op. --json: {"dir", "removed", "kept",
 from __future__ import annotations
 
 import json
-import sys
 from pathlib import Path
 
-from bulletnav.cli.common import add_json, atomic_write_text, emit_json, writable_path
+from bulletnav.cli.common import add_json, atomic_write_text, emit_json, say, writable_path
 from bulletnav.core.world.suite_csv import read_suite
 from bulletnav.errors import UserError
 from bulletnav.fileio import read_input_bytes
@@ -51,8 +50,8 @@ def prune_command(args) -> int:
     n_removed, total = len(pruned.removed), len(pruned.removed) + pruned.kept
     why = f" ({removal_counts(pruned.removed)})" if n_removed else ""
     listed = pruned.infeasible_csv.count("\n") - 1
-    sys.stderr.write(f"removed {n_removed} of {total} tasks as infeasible for the oracle{why}; "
-                     f"{pruned.kept} remain; {folder / INFEASIBLE_NAME} lists {listed}\n")
+    say(f"removed {n_removed} of {total} tasks as infeasible for the oracle{why}; "
+        f"{pruned.kept} remain; {folder / INFEASIBLE_NAME} lists {listed}", bool(args.json))
     if args.json:
         emit_json({"dir": str(folder), "removed": n_removed, "kept": pruned.kept,
                    "tasks": [_typed(r) for r in pruned.removed]})

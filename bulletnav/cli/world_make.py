@@ -9,9 +9,8 @@ show: the world top-down as a PNG, SVG or PDF by the --out extension (plots/worl
 from __future__ import annotations
 
 import dataclasses
-import sys
 
-from bulletnav.cli.common import atomic_write_bytes, atomic_write_text, emit_json, plot_path, writable_path
+from bulletnav.cli.common import atomic_write_bytes, atomic_write_text, emit_json, plot_path, say, writable_path
 from bulletnav.core.world.generate import RandomWorldConfig, generate_world
 from bulletnav.core.world.loader import dump_world, load_world, parse_world, text_problems, world_path
 from bulletnav.errors import UserError
@@ -39,8 +38,8 @@ def random_command(args) -> int:
     text = random_text(args.seed, args.objects)
     atomic_write_text(out, text)
     world = parse_world(text, str(out))
-    sys.stderr.write(f"wrote {out}: {len(world.boxes)} boxes, {len(world.cylinders)} cylinders, "
-                     f"{len(world.tasks)} tasks\n")
+    say(f"wrote {out}: {len(world.boxes)} boxes, {len(world.cylinders)} cylinders, "
+        f"{len(world.tasks)} tasks", bool(getattr(args, "json", False)))
     if getattr(args, "json", False):
         emit_json({"file": str(out), "seed": args.seed, "boxes": len(world.boxes),
                    "cylinders": len(world.cylinders), "tasks": len(world.tasks)})
@@ -52,7 +51,7 @@ def show_command(args) -> int:
     out, fmt = plot_path(args.out, "--out")
     from bulletnav.plots.world import render_world
     atomic_write_bytes(out, render_world(world, fmt=fmt))
-    sys.stderr.write(f"wrote {out}\n")
+    say(f"wrote {out}", bool(getattr(args, "json", False)))
     if getattr(args, "json", False):
         emit_json({"file": str(args.file), "world": world.name, "arena": list(world.arena), "out": str(out),
                    "format": fmt, "boxes": len(world.boxes), "cylinders": len(world.cylinders),

@@ -71,11 +71,11 @@ def _arcs(centres: np.ndarray, start: np.ndarray, ranges: np.ndarray, z: float):
     """
     frac = np.linspace(0.0, 1.0, ARC_POINTS)
     ang = start[..., None] + frac * SECTOR_WIDTH  # (n, 24, P)
-    r = ranges[..., None]
+    seen = np.isfinite(ranges)
+    r = np.where(seen, ranges, 0.0)[..., None]  # inf x cos(90 deg) would be nan (and a warning)
     pts = np.stack([centres[:, None, None, 0] + r * np.cos(ang),
                     centres[:, None, None, 1] + r * np.sin(ang),
                     np.full(ang.shape, z)], axis=-1)
-    seen = np.isfinite(ranges)
     return pts[seen], seen.sum(axis=1)
 
 

@@ -52,7 +52,8 @@ class Pose(StrEnum):  # what the navigator is told
 
 
 # the choices, in the order of the help (each member is equal to its string)
-ROBOTS, DYNAMICS, SONARS, POSES = tuple(Robot), tuple(Dynamics), tuple(Sonar), tuple(Pose)
+# plain str, so that argparse lists the choices as such
+ROBOTS, DYNAMICS, SONARS, POSES = (tuple(m.value for m in e) for e in (Robot, Dynamics, Sonar, Pose))
 assert ROBOTS == ROBOT_KINDS  # core/params names the robot kinds for the core layer
 CHOICES = {"robot": Robot, "dynamics": Dynamics, "sonar": Sonar, "pose": Pose}  # field -> its StrEnum
 BUDGET_FACTOR = 4.0

@@ -56,7 +56,7 @@ def test_prune_from_a_journal_then_again_changes_nothing(suite, tmp_path, capfd)
     assert (suite / "infeasible.csv").read_text() == f"{HEADER},outcome\na,1,rooms,1,a.toml,5,0.4,collision\n"
     before = _files(suite)
     assert cli(["suite", "prune", suite, "--results", results]) == 0
-    assert capfd.readouterr().err.startswith("removed 0 of 2 tasks as infeasible for the oracle; 2 remain")
+    assert capfd.readouterr().out.startswith("removed 0 of 2 tasks as infeasible for the oracle; 2 remain")
     assert _files(suite) == before
 
 
@@ -65,7 +65,7 @@ def test_prune_from_an_eval_json_document_deletes_the_emptied_world(suite, tmp_p
            for (w, t) in OUTCOMES]
     (tmp_path / "r.json").write_text(json.dumps({"runs": 3, "episodes": eps, "options": LAB_SETTING}))
     assert cli(["suite", "prune", suite, "--results", tmp_path / "r.json"]) == 0
-    assert "(1 failure); 2 remain" in capfd.readouterr().err
+    assert "(1 failure); 2 remain" in capfd.readouterr().out  # the result on stdout
     assert sorted(p.name for p in suite.iterdir()) == ["a.toml", "infeasible.csv", "suite.csv"]
 
 
@@ -108,7 +108,7 @@ def test_make_seed_0_then_prune_with_the_shipped_oracle_runs_is_the_shipped_suit
     shipped, out = worlds_dir() / "suite", tmp_path / "suite"
     assert cli(["suite", "make", "--seed", "0", "--out", out]) == 0
     assert cli(["suite", "prune", out, "--results", shipped / "oracle.jsonl"]) == 0
-    assert "removed 5 of 162 tasks" in capfd.readouterr().err
+    assert "removed 5 of 162 tasks" in capfd.readouterr().out
     made = _files(out)
     assert made == {k: v for k, v in _files(shipped).items() if k != "oracle.jsonl"}
     named = {line.split(",")[4] for line in made["suite.csv"].decode().splitlines()[1:]}

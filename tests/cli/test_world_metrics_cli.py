@@ -31,4 +31,4 @@ def test_a_bad_file_is_one_line_and_exit_2(capfd, tmp_path):
 def test_a_shipped_world_by_name_prints_its_table_on_stdout(capfd):
     assert _run(["world", "metrics", "lab-6-turns"]) == 0
     out, err = capfd.readouterr()
-    assert out.startswith("lab-6-turns (lab-6-turns)") and "tort" in out and err == ""
+    assert out.startswith("lab-6-turns (lab-6-turns, C-space cells of 0.04 m)") and "tort" in out and err == ""

@@ -30,7 +30,7 @@ CORE_MAY_IMPORT = {
              "sonar/acoustic.py; erf of the specular lobes, sonar/returns.py) and the exact "
              "Euclidean distance transform that inflates obstacles for A* (mapping/plan.py); "
              "the shipped lab and paper results are computed with these numerics",
-    "trimesh": "reads and checks the mesh files a world may name (OBJ/STL/PLY/OFF, "
+    "trimesh": "reads and checks the mesh files a world or a URDF may name (OBJ/STL/PLY/OFF, "
                "world/meshes.py)",
     "yourdfpy": "parses the URDF, the one source of the tricycle's dimensions "
                 "(robot/urdf_model.py)",
@@ -59,7 +59,7 @@ def _outside_imports() -> dict[str, set[str]]:
 def test_core_imports_exactly_numpy_stdlib_and_the_named_libraries():
     found = _outside_imports()
     assert set(found) == set(CORE_MAY_IMPORT), found
-    assert found["trimesh"] == {"world/meshes.py"} and found["yourdfpy"] == {"robot/urdf_model.py"}
+    assert found["trimesh"] == {"world/meshes.py", "mesh_files.py"} and found["yourdfpy"] == {"robot/urdf_model.py"}
 
 
 _SCRIPT = """

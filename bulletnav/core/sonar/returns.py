@@ -111,7 +111,10 @@ def entries(params: AcousticParams, paths: Paths, origins: FloatArray, neighbour
     local[rows] = np.arange(len(rows))
     near = neighbours[rows]
     near = np.where(near >= 0, local[np.maximum(near, 0)], -1)
-    ent = _entries(params, paths.of_rays(rows), origins[rows], near)
+    # a hit at path length 0 (the transducer on a face: the robot touching it) gives an infinite
+    # level and nan factors beside it; the values stay as they were, without numpy's warnings
+    with np.errstate(divide="ignore", invalid="ignore"):
+        ent = _entries(params, paths.of_rays(rows), origins[rows], near)
     return ent._replace(ray=rows[ent.ray])
 
 
