@@ -55,6 +55,15 @@ def check_make(numbers_given: Mapping[str, Any], max_steps: Any, task: Any, cont
         raise ValueError(f"SonarNavEnv: context: must be True or False, got {context!r}")
 
 
+def check_pool(world_pool: Any, pool_seed: Any) -> tuple[int, int]:
+    """make()'s world_pool (None or an int >= 0; None and 0: a fresh world per reset) and pool_seed."""
+    pool = 0 if _scalar(world_pool) is None else whole("SonarNavEnv: world_pool", world_pool, 0, SEED_LIMIT)
+    seed = whole("SonarNavEnv: pool_seed", pool_seed, 0, SEED_LIMIT)
+    if seed + pool > SEED_LIMIT:
+        raise ValueError(f"SonarNavEnv: pool_seed: pool_seed + world_pool must be <= {SEED_LIMIT}, got {seed + pool}")
+    return pool, seed
+
+
 def check_reset_options(options: Any) -> dict:
     """reset(options=...) as a dict of known keys; world_seed an int in [0, SEED_LIMIT)."""
     if options is None:

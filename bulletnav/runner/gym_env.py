@@ -6,8 +6,11 @@
 Options (keyword arguments of make): robot "point" | "tricycle"; dynamics
 "kinematic" | "bullet" (tricycle only; the URDF robot in PyBullet); sonar
 "ideal" | "realistic"; world: a World, a world file or a shipped world name
-(None: a fresh random world per reset, paper section 4 rules, from the reset
-seed or options={"world_seed": n}); task: a task index (None: drawn per
+(None: a random world per reset, paper section 4 rules, from the reset seed
+or options={"world_seed": n}); world_pool (default 64), pool_seed (default
+0): random worlds are drawn from generate_world(pool_seed + k), k in
+[0, world_pool), each built once per process (runner/gym_pool.py; None or 0:
+a fresh world per reset, 160-270 ms each); task: a task index (None: drawn per
 reset); context: append the 12 context units (default True); pose "truth" |
 "odometry" (what the observation is computed from: the true pose, default,
 or the tricycle's dead reckoning, which drifts under PyBullet wheel slip, as
@@ -59,11 +62,11 @@ from bulletnav.core.interfaces import (
 )
 from bulletnav.core.params import CONTEXT_STEP, CONTROL_DT, MAX_RANGE, TRICYCLE_SPEED
 from bulletnav.core.robot.kinematics import TricycleParams
-from bulletnav.core.world.generate import generate_world
 from bulletnav.core.world.loader import load_world
 from bulletnav.core.world.model import World
 from bulletnav.resources import worlds_dir
 from bulletnav.runner import gym_checks as checks
+from bulletnav.runner.gym_pool import POOL_SEED, WORLD_POOL, draw_world
 from bulletnav.runner.gym_registration import ENV_ID, register
 from bulletnav.runner.gym_render import FrameView, TopDown
 from bulletnav.runner.options import EpisodeOptions
@@ -88,10 +91,12 @@ class SonarNavEnv(gym.Env):
                  world=None, task: int | None = None, context: bool = True, step: float = CONTEXT_STEP,
                  speed: float = TRICYCLE_SPEED, dt: float = CONTROL_DT, max_steps: int = 0,
                  pose: str = "truth", render_mode: str | None = None,
-                 urdf: str | Path | None = None) -> None:
+                 urdf: str | Path | None = None, world_pool: int | None = WORLD_POOL,
+                 pool_seed: int = POOL_SEED) -> None:
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(f"render_mode {render_mode!r}: one of {self.metadata['render_modes']} or None")
         checks.check_make({"step": step, "speed": speed, "dt": dt}, max_steps, task, context)
+        self.world_pool, self.pool_seed = checks.check_pool(world_pool, pool_seed)
         self.render_mode = render_mode
         self.metadata = {**self.metadata, "render_fps": max(1, round(1.0 / dt))}
         try:
@@ -124,8 +129,7 @@ class SonarNavEnv(gym.Env):
     def _pick_world(self, options: dict) -> World:
         if self.world is not None:
             return self.world
-        seed = options.get("world_seed")
-        return generate_world(int(self.np_random.integers(2**31)) if seed is None else int(seed))
+        return draw_world(self.np_random, options, self.world_pool, self.pool_seed)[0]
 
     def _build(self, options: dict) -> None:
         self.close()

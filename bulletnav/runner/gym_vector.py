@@ -20,6 +20,7 @@ reset(seed=s) seeds sub-env i with s + i, as SyncVectorEnv does.
 from __future__ import annotations
 
 import math
+from typing import cast
 
 import gymnasium as gym
 import numpy as np
@@ -30,16 +31,16 @@ from gymnasium.vector.utils import batch_space
 from bulletnav.core import metrics
 from bulletnav.core.batch import context as bctx
 from bulletnav.core.batch.motion import TricycleBatch
-from bulletnav.core.batch.shapes import ShapeBatch, disc_collides
+from bulletnav.core.batch.shapes import disc_collides
 from bulletnav.core.batch.sweep import swept_point_steps
 from bulletnav.core.geometry import Shapes2D, wrap_angle
 from bulletnav.core.interfaces import DIRECTION_STEP, STEER_ANGLES
 from bulletnav.core.params import POINT_RADIUS
 from bulletnav.core.robot.kinematics import TricycleParams
-from bulletnav.core.world.generate import generate_world
 from bulletnav.runner import gym_checks as checks
 from bulletnav.runner.batch import sense
 from bulletnav.runner.gym_env import PROGRESS_REWARD, SonarNavEnv
+from bulletnav.runner.gym_pool import WORLD_POOL, ShapeLibrary, draw_world
 
 
 class SonarNavVectorEnv(VectorEnv):
@@ -69,6 +70,7 @@ class SonarNavVectorEnv(VectorEnv):
         self._shapes: list[Shapes2D | None] = [None] * num_envs
         world = self.single.world  # a fixed world: its footprints once, shared by every sub-env
         self._fixed = None if world is None else Shapes2D.from_world(world)
+        self._library = ShapeLibrary(limit=max(WORLD_POOL, self.single.world_pool) + 2 * num_envs)
         self._ready = False
 
     # ---- building -------------------------------------------------------------------------
@@ -76,15 +78,14 @@ class SonarNavVectorEnv(VectorEnv):
     def _draw(self, i: int, options: dict) -> tuple[Shapes2D, tuple, tuple, int]:
         """Sub-env i's world and task, drawn as SonarNavEnv._build draws them."""
         rng, env = self._rngs[i], self.single
-        world = env.world
+        world, shapes = env.world, self._fixed
         if world is None:
-            seed = options.get("world_seed")
-            world = generate_world(int(rng.integers(2**31)) if seed is None else int(seed))
+            world, shapes = draw_world(rng, options, env.world_pool, env.pool_seed)
         index = checks.task_index(options, env.task_index, len(world.tasks), rng)
         rng.integers(2**63)  # the rig's seed (the ideal sonar draws nothing from it)
         task = world.tasks[index]
         budget = self.opts.budget(math.hypot(task.goal[0] - task.start[0], task.goal[1] - task.start[1]))
-        shapes = Shapes2D.from_world(world) if self._fixed is None else self._fixed
+        shapes = Shapes2D.from_world(world) if shapes is None else shapes
         return shapes, tuple(map(float, task.start)), tuple(task.goal[:2]), budget
 
     def _reset_rows(self, rows: np.ndarray, options: dict) -> None:
@@ -92,9 +93,7 @@ class SonarNavVectorEnv(VectorEnv):
             shapes, start, goal, budget = self._draw(int(i), options)
             self._shapes[i] = shapes
             self.pose[i], self.goal[i], self.budget[i] = start, goal, budget
-        unique = {id(s): s for s in self._shapes if s is not None}
-        order = {key: k for k, key in enumerate(unique)}
-        self.sb = ShapeBatch.build(list(unique.values()), [order[id(s)] for s in self._shapes])
+        self.sb = self._library.batch(cast("list[Shapes2D]", self._shapes))
         self.steps[rows], self.done[rows] = 0, False
         fresh = bctx.BatchContext.zeros(len(rows), self.opts.robot)
         for name in ("context", "gamma", "started", "direction"):
@@ -185,6 +184,8 @@ class SonarNavVectorEnv(VectorEnv):
         if arr.shape != (self.num_envs,):
             raise ValueError(f"step: actions: must have shape ({self.num_envs},), got {np.shape(arr)}")
         n = int(self.single.action_space.n)
+        if arr.dtype.kind in "iu" and arr.size and arr.min() >= 0 and arr.max() < n:  # the common case at once
+            return arr.astype(int)
         return np.array([checks.action(a, n) for a in arr.tolist()], dtype=int)
 
     def _info(self) -> dict:

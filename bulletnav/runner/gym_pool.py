@@ -1,0 +1,72 @@
+"""The Gym env's random worlds: a pool built once per seed range and reused.
+
+A new world per reset costs 160-270 ms (core/world/generate.generate_world),
+far more than a step, so by default a reset draws one of `world_pool` worlds
+(make(..., world_pool=64, pool_seed=0)): index k from the env's rng, the
+world generate_world(pool_seed + k), built on its first draw and then kept
+in this process (with its 2-D footprints, which the native vector env
+collides and senses against). world_pool None or 0 gives the old behaviour,
+a fresh world per reset from a seed drawn in [0, 2**31). reset(options=
+{"world_seed": n}) still names one world (cached as the pool's are).
+SonarNavEnv and the native vector env both draw through draw_world, so they
+draw the same worlds from the same rng.
+"""
+from __future__ import annotations
+
+import functools
+from collections.abc import Mapping
+from typing import Any
+
+import numpy as np
+
+from bulletnav.core.batch.shapes import ShapeBatch
+from bulletnav.core.geometry import Shapes2D
+from bulletnav.core.world.generate import generate_world
+from bulletnav.core.world.model import World
+
+WORLD_POOL = 64  # distinct random worlds by default
+POOL_SEED = 0  # the pool is generate_world(POOL_SEED + k), k in [0, WORLD_POOL)
+CACHE_SIZE = 1024  # worlds kept per process (about 10 kB each with their footprints)
+FRESH_SEEDS = 2**31  # world_pool None/0: a fresh world from a seed in [0, FRESH_SEEDS)
+
+
+@functools.lru_cache(maxsize=CACHE_SIZE)
+def pooled(seed: int) -> tuple[World, Shapes2D]:
+    """generate_world(seed) and its footprints, built once per process."""
+    world = generate_world(seed)
+    return world, Shapes2D.from_world(world)
+
+
+def draw_world(rng: np.random.Generator, options: Mapping[str, Any], pool: int | None,
+               pool_seed: int) -> tuple[World, Shapes2D | None]:
+    """The world of a reset (module docstring) and its footprints when cached (else None)."""
+    seed = options.get("world_seed")
+    if seed is not None:
+        return pooled(int(seed))
+    if pool:
+        return pooled(pool_seed + int(rng.integers(pool)))
+    return generate_world(int(rng.integers(FRESH_SEEDS))), None
+
+
+class ShapeLibrary:
+    """The padded footprints (core/batch ShapeBatch) of every world the vector env has met, so
+    a reset of a few sub-envs gathers rows (ShapeBatch.take) instead of padding all worlds
+    again; padded once more only when a new world comes, and kept to at most `limit` worlds
+    (the ones in use then), so fresh worlds per reset do not pile up."""
+
+    def __init__(self, limit: int) -> None:
+        self.limit = limit
+        self._shapes: list[Shapes2D] = []
+        self._row: dict[int, int] = {}  # id of a Shapes2D held in _shapes -> its row
+        self._batch: ShapeBatch | None = None
+
+    def batch(self, shapes: list[Shapes2D]) -> ShapeBatch:
+        """The ShapeBatch whose row n is shapes[n]."""
+        new = list({id(s): s for s in shapes if id(s) not in self._row}.values())
+        if new or self._batch is None:
+            keep = self._shapes if len(self._shapes) + len(new) <= self.limit else \
+                list({id(s): s for s in shapes if id(s) in self._row}.values())
+            self._shapes = keep + new
+            self._row = {id(s): k for k, s in enumerate(self._shapes)}
+            self._batch = ShapeBatch.build(self._shapes, np.arange(len(self._shapes)))
+        return self._batch.take(np.array([self._row[id(s)] for s in shapes], dtype=np.intp))
