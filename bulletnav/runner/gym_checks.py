@@ -44,6 +44,14 @@ def positive(where: str, value: Any, unit: str) -> float:
     return float(v)
 
 
+def unit_interval(where: str, value: Any) -> float:
+    """value as a float in (0, 1] (a discount), else ValueError."""
+    v = _scalar(value)
+    if isinstance(v, bool) or not isinstance(v, numbers.Real) or not 0.0 < float(v) <= 1.0:
+        raise ValueError(f"{where}: must be a number in (0, 1], got {v!r}")
+    return float(v)
+
+
 def check_make(numbers_given: Mapping[str, Any], max_steps: Any, task: Any, context: Any) -> None:
     """SonarNavEnv's keyword arguments that EpisodeOptions does not type-check."""
     for name, value in numbers_given.items():
@@ -77,6 +85,21 @@ def check_reset_options(options: Any) -> dict:
     if out.get("world_seed") is not None:
         out["world_seed"] = whole("reset: options['world_seed']", out["world_seed"], 0, SEED_LIMIT)
     return out
+
+
+def reset_mask(mask: Any, n: int, ready: bool) -> np.ndarray:
+    """The vector env's reset(options={"reset_mask": m}): a bool array (n,) with a True, else all True
+    (a mask needs a first reset of every sub-env before it)."""
+    if mask is None:
+        return np.ones(n, bool)
+    where = "reset: options['reset_mask']"
+    if not isinstance(mask, np.ndarray) or mask.dtype != np.bool_ or mask.shape != (n,):
+        raise ValueError(f"{where}: must be a numpy bool array of shape ({n},), got {mask!r}")
+    if not mask.any():
+        raise ValueError(f"{where}: must have at least one True, got {mask!r}")
+    if not ready and not mask.all():
+        raise ValueError(f"{where}: the first reset() resets every sub-env, got {mask!r}")
+    return mask
 
 
 def task_index(options: Mapping[str, Any], default: int | None, n_tasks: int, rng: np.random.Generator) -> int:

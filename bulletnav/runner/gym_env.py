@@ -27,11 +27,15 @@ Action: Discrete(12), goal-frame direction 30k deg (point robot, step
 0.2 s).
 Reward: +1 on reaching the goal (0.15 m point, 0.3 m tricycle, from the pose
 the observation uses, as an episode decides it) without
-contact, -1 on contact (the episode terminates on either), plus progress
-shaping PROGRESS_REWARD x (metres the believed goal distance shrank this
-step), which is potential-based (Ng et al. 1999: Phi = -0.1 d), so it speeds
-learning without changing which policies are best. Truncated after the step
-budget of runner/options.py (4 x the direct route + 50 steps).
+contact, -1 on contact (the episode terminates on either; leaving the arena
+[0, W] x [0, H] of a world without walls is a contact, info["hit"] "arena
+edge"), plus the potential-based shaping of Ng et al. 1999, F = gamma Phi(s')
+- Phi(s) with Phi = -PROGRESS_REWARD x the believed goal distance (0.1 per m)
+and Phi = 0 at a terminal state, gamma the make() option (default 0.99; use
+the learner's discount), so it speeds learning without changing which
+policies are best (function shaping). Truncated after the step budget of
+runner/options.py (4 x the direct route + 50 steps). The last step's info
+has outcome ("success" | "collision" | "failure") and is_success (bool).
 reset(seed=...) rebuilds the whole simulation (world, robot, sonar, PyBullet
 client) from that seed, so the same seed and actions give the same episode.
 render_mode="rgb_array": render() returns a top-down (H, W, 3) uint8 frame of
@@ -72,7 +76,14 @@ from bulletnav.runner.gym_render import FrameView, TopDown
 from bulletnav.runner.options import EpisodeOptions
 from bulletnav.runner.rig import Rig, episode_rig, goal_direction
 
-PROGRESS_REWARD = 0.1  # [1/m] shaping per metre of progress towards the goal
+PROGRESS_REWARD = 0.1  # [1/m] the shaping potential is -PROGRESS_REWARD x goal distance
+GAMMA = 0.99  # the discount the shaping assumes (make(..., gamma=...): the learner's own)
+
+
+def shaping(before, after, terminal, gamma: float):
+    """F = gamma Phi(s') - Phi(s), Phi = -PROGRESS_REWARD x goal distance [m], Phi(s') = 0 where
+    s' ends the episode (goal or contact; not a truncation): scalars or arrays alike."""
+    return PROGRESS_REWARD * (before - gamma * np.where(terminal, 0.0, after))
 
 
 def _load(world) -> World | None:
@@ -92,11 +103,12 @@ class SonarNavEnv(gym.Env):
                  speed: float = TRICYCLE_SPEED, dt: float = CONTROL_DT, max_steps: int = 0,
                  pose: str = "truth", render_mode: str | None = None,
                  urdf: str | Path | None = None, world_pool: int | None = WORLD_POOL,
-                 pool_seed: int = POOL_SEED) -> None:
+                 pool_seed: int = POOL_SEED, gamma: float = GAMMA) -> None:
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(f"render_mode {render_mode!r}: one of {self.metadata['render_modes']} or None")
         checks.check_make({"step": step, "speed": speed, "dt": dt}, max_steps, task, context)
         self.world_pool, self.pool_seed = checks.check_pool(world_pool, pool_seed)
+        self.gamma = checks.unit_interval("SonarNavEnv: gamma", gamma)
         self.render_mode = render_mode
         self.metadata = {**self.metadata, "render_fps": max(1, round(1.0 / dt))}
         try:
@@ -158,8 +170,10 @@ class SonarNavEnv(gym.Env):
         return np.clip(x, self.observation_space.low, self.observation_space.high).astype(np.float32)
 
     def _info(self, outcome: str = "") -> dict:
-        return {"world": self.current_world.name, "task": self.current_task,
-                "goal_distance": self.distance, "steps": self.steps, "outcome": outcome}
+        """The step's info; the last step of an episode adds outcome and is_success (SB3 logs it)."""
+        info = {"world": self.current_world.name, "task": self.current_task,
+                "goal_distance": self.distance, "steps": self.steps}
+        return {**info, "outcome": outcome, "is_success": outcome == "success"} if outcome else info
 
     # ---- the Gymnasium API ----------------------------------------------------------------
 
@@ -188,13 +202,16 @@ class SonarNavEnv(gym.Env):
         self._rig.step(self._command(action), self.options.dt)
         self.steps += 1
         obs = self._sense()
-        reward = PROGRESS_REWARD * (before - self.distance)
-        collided = self._rig.robot.in_collision()
+        collided = self._rig.robot.in_collision() or self._rig.left_arena()
         reached = not collided and self.distance <= metrics.goal_tolerance(self.options.robot)
+        reward = float(shaping(before, self.distance, collided or reached, self.gamma))
         reward += 1.0 if reached else (-1.0 if collided else 0.0)
         truncated = not (collided or reached) and self.steps >= self.budget
         outcome = "collision" if collided else "success" if reached else "failure" if truncated else ""
-        return obs, float(reward), bool(collided or reached), bool(truncated), self._info(outcome)
+        info = self._info(outcome)
+        if collided:
+            info["hit"] = self._rig.hit()
+        return obs, reward, bool(collided or reached), bool(truncated), info
 
     def render(self):
         """The top-down frame (H, W, 3) uint8 for render_mode "rgb_array"; None without a render mode."""
@@ -229,6 +246,6 @@ class SonarNavEnv(gym.Env):
             self._rig = None
 
 
-__all__ = ["ENV_ID", "PROGRESS_REWARD", "SonarNavEnv", "register"]
+__all__ = ["ENV_ID", "GAMMA", "PROGRESS_REWARD", "SonarNavEnv", "register", "shaping"]
 
 register()  # importing this module keeps registering the id, as before

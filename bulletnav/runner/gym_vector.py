@@ -15,7 +15,14 @@ runner's (core/batch, runner/batch.sense).
 Autoreset follows Gymnasium 1.x's default, AutoresetMode.NEXT_STEP: the step
 after a sub-env terminates or truncates resets it, ignores its action and
 returns its first observation with reward 0 and both flags False.
-reset(seed=s) seeds sub-env i with s + i, as SyncVectorEnv does.
+reset(seed=s) seeds sub-env i with s + i, as SyncVectorEnv does;
+reset(options={"reset_mask": m}) (a bool array of num_envs) resets only the
+sub-envs where m is True, as Gymnasium 1.x's SyncVectorEnv does, the others
+keeping their state and observation. The step that ends sub-env i has
+info["outcome"][i] ("success" | "collision" | "failure") and
+info["is_success"][i], with the masks info["_outcome"], info["_is_success"]
+(Gymnasium's vector info convention). Leaving the arena (a world without
+walls) is a collision, as in SonarNavEnv.
 """
 from __future__ import annotations
 
@@ -28,7 +35,7 @@ from gymnasium.utils import seeding
 from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
-from bulletnav.core import metrics
+from bulletnav.core import fixed, metrics
 from bulletnav.core.batch import context as bctx
 from bulletnav.core.batch.motion import TricycleBatch
 from bulletnav.core.batch.shapes import disc_collides
@@ -39,8 +46,9 @@ from bulletnav.core.params import POINT_RADIUS
 from bulletnav.core.robot.kinematics import TricycleParams
 from bulletnav.runner import gym_checks as checks
 from bulletnav.runner.batch import sense
-from bulletnav.runner.gym_env import PROGRESS_REWARD, SonarNavEnv
+from bulletnav.runner.gym_env import SonarNavEnv, shaping
 from bulletnav.runner.gym_pool import WORLD_POOL, ShapeLibrary, draw_world
+from bulletnav.runner.rig import outside_arena, tricycle_footprint
 
 
 class SonarNavVectorEnv(VectorEnv):
@@ -65,6 +73,7 @@ class SonarNavVectorEnv(VectorEnv):
         self.observation_space = batch_space(self.single_observation_space, num_envs)
         self.action_space = batch_space(self.single_action_space, num_envs)
         self.params, self.tol = TricycleParams(), metrics.goal_tolerance(opts.robot)
+        self.footprint = tricycle_footprint(self.params)
         self.sonar_range = opts.sonar_config().max_range
         self._rngs = [seeding.np_random(None)[0] for _ in range(num_envs)]
         self._shapes: list[Shapes2D | None] = [None] * num_envs
@@ -75,7 +84,7 @@ class SonarNavVectorEnv(VectorEnv):
 
     # ---- building -------------------------------------------------------------------------
 
-    def _draw(self, i: int, options: dict) -> tuple[Shapes2D, tuple, tuple, int]:
+    def _draw(self, i: int, options: dict) -> tuple[Shapes2D, tuple, tuple, int, tuple]:
         """Sub-env i's world and task, drawn as SonarNavEnv._build draws them."""
         rng, env = self._rngs[i], self.single
         world, shapes = env.world, self._fixed
@@ -86,11 +95,11 @@ class SonarNavVectorEnv(VectorEnv):
         task = world.tasks[index]
         budget = self.opts.budget(math.hypot(task.goal[0] - task.start[0], task.goal[1] - task.start[1]))
         shapes = Shapes2D.from_world(world) if shapes is None else shapes
-        return shapes, tuple(map(float, task.start)), tuple(task.goal[:2]), budget
+        return shapes, tuple(map(float, task.start)), tuple(task.goal[:2]), budget, world.arena
 
     def _reset_rows(self, rows: np.ndarray, options: dict) -> None:
         for i in rows:
-            shapes, start, goal, budget = self._draw(int(i), options)
+            shapes, start, goal, budget, self.arena[i] = self._draw(int(i), options)
             self._shapes[i] = shapes
             self.pose[i], self.goal[i], self.budget[i] = start, goal, budget
         self.sb = self._library.batch(cast("list[Shapes2D]", self._shapes))
@@ -111,7 +120,7 @@ class SonarNavVectorEnv(VectorEnv):
         self.pose, self.goal = np.zeros((n, 3)), np.zeros((n, 2))
         self.budget, self.steps = np.zeros(n, int), np.zeros(n, int)
         self.done, self.collided = np.zeros(n, bool), np.zeros(n, bool)
-        self.distance = np.zeros(n)
+        self.distance, self.arena = np.zeros(n), np.zeros((n, 2))
         self.ctx = bctx.BatchContext.zeros(n, self.opts.robot)
         self.trike = TricycleBatch(self.pose.copy(), np.zeros(n), np.zeros(n), np.zeros(n, bool), self.params)
         self._ready = True
@@ -133,6 +142,7 @@ class SonarNavVectorEnv(VectorEnv):
         if self.tricycle:
             self.trike.apply(self.sb, STEER_ANGLES[actions], np.full(self.num_envs, self.opts.speed), self.opts.dt)
             self.pose, self.collided = self.trike.pose.copy(), self.trike.collided.copy()
+            self._left_arena()
             return
         direction = actions * DIRECTION_STEP
         self.ctx.direction = direction
@@ -140,6 +150,16 @@ class SonarNavVectorEnv(VectorEnv):
         heading = wrap_angle(self.ctx.gamma + direction)
         self.pose, hit = swept_point_steps(self.sb, self.pose, heading, step, POINT_RADIUS, ~self.collided)
         self.collided |= hit
+        self._left_arena()
+
+    def _left_arena(self) -> None:
+        """Leaving the arena is a contact, as Rig.left_arena tests it (the footprint or the centre)."""
+        if self.tricycle:
+            c, s = np.cos(self.pose[:, 2]), np.sin(self.pose[:, 2])
+            points = fixed.rotate(self.footprint[None], c[:, None], s[:, None]) + self.pose[:, None, :2]
+        else:
+            points = self.pose[:, None, :2]
+        self.collided |= outside_arena(points, self.arena)
 
     # ---- the Gymnasium vector API ---------------------------------------------------------
 
@@ -148,13 +168,29 @@ class SonarNavVectorEnv(VectorEnv):
             else seed
         if len(seeds) != self.num_envs:
             raise ValueError(f"reset: {len(seeds)} seeds for {self.num_envs} envs")
-        for i, s in enumerate(seeds):
-            if s is not None or not self._ready:
-                self._rngs[i] = seeding.np_random(s)[0]
+        options = dict(options or {})
+        mask = checks.reset_mask(options.pop("reset_mask", None), self.num_envs, self._ready)
+        rows = np.flatnonzero(mask)
+        for i in rows:
+            if seeds[i] is not None or not self._ready:
+                self._rngs[i] = seeding.np_random(seeds[i])[0]
         if not self._ready:
             self._allocate()
-        self._reset_rows(np.arange(self.num_envs), checks.check_reset_options(options))
-        return self._observe(), self._info()
+        self._reset_rows(rows, checks.check_reset_options(options))
+        if len(rows) == self.num_envs:
+            self._obs = self._observe()
+            return self._obs, self._info()
+        return self._observe_rows(rows), self._info()
+
+    def _observe_rows(self, rows: np.ndarray) -> np.ndarray:
+        """The first observation of the sub-envs `rows`; the others keep theirs and their context."""
+        kept = {name: getattr(self.ctx, name).copy() for name in ("context", "gamma", "started", "direction")}
+        obs, others = self._observe(), np.setdiff1d(np.arange(self.num_envs), rows)
+        for name, value in kept.items():
+            getattr(self.ctx, name)[others] = value[others]
+        obs[others] = self._obs[others]
+        self._obs = obs
+        return obs
 
     def step(self, actions):
         if not self._ready:
@@ -167,16 +203,24 @@ class SonarNavVectorEnv(VectorEnv):
             self._reset_rows(restart, {})
         self.steps += 1
         self.steps[restart] = 0
-        obs = self._observe()
+        obs = self._obs = self._observe()
         reached = ~self.collided & (self.distance <= self.tol)
-        reward = PROGRESS_REWARD * (before - self.distance) + np.where(reached, 1.0, np.where(self.collided, -1.0, 0.0))
         terminated = self.collided | reached
+        reward = shaping(before, self.distance, terminated, self.single.gamma) \
+            + np.where(reached, 1.0, np.where(self.collided, -1.0, 0.0))
         truncated = ~terminated & (self.steps >= self.budget)
         fresh = np.zeros(self.num_envs, bool)
         fresh[restart] = True
         reward, terminated, truncated = np.where(fresh, 0.0, reward), terminated & ~fresh, truncated & ~fresh
         self.done = terminated | truncated
-        return obs, reward, terminated, truncated, self._info()
+        return obs, reward, terminated, truncated, self._ends(self._info(), terminated, truncated)
+
+    def _ends(self, info: dict, terminated: np.ndarray, truncated: np.ndarray) -> dict:
+        """Each ended sub-env's outcome and is_success, masked as Gymnasium vector infos are."""
+        for i in np.flatnonzero(terminated | truncated):
+            outcome = "collision" if self.collided[i] else "success" if terminated[i] else "failure"
+            info = self._add_info(info, {"outcome": outcome, "is_success": outcome == "success"}, int(i))
+        return info
 
     def _checked(self, actions) -> np.ndarray:
         """(num_envs,) ints, each checked as SonarNavEnv.step checks its action (the same message)."""

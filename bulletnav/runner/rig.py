@@ -38,6 +38,7 @@ from bulletnav.sim.sonar import BulletSonar
 
 FOOTPRINT_SAMPLE = 0.02  # [m] spacing of the footprint perimeter points for clearance
 AIMS = ("body", "goal")
+ARENA_EDGE = "arena edge"  # hit() of a robot that left the arena [0, W] x [0, H] (no walls): a collision
 
 
 @dataclass(frozen=True)
@@ -145,12 +146,21 @@ class Rig:
     def _body_points(self) -> np.ndarray:
         return body_points(self.footprint, self.robot.true_pose())
 
+    def left_arena(self) -> bool:
+        """Is any point of the body outside the arena [0, W] x [0, H] (a world without walls)?"""
+        if self.world is None:
+            return False
+        return bool(outside_arena(self._body_points(), np.asarray(self.world.arena, float)))
+
     def hit(self) -> str | None:
         """The object the robot touched, named as in the world file ("box[2]", "cylinder[0]",
-        "mesh[1]", or "wall"): PyBullet's first contact where the robot is a PyBullet body,
+        "mesh[1]", "wall", or "arena edge" where the body left the arena without touching
+        anything): PyBullet's first contact where the robot is a PyBullet body,
         else the object nearest its body (the kinematic and analytic collision check)."""
         if self.world is None:
             return None
+        if not self.robot.in_collision() and self.left_arena():
+            return ARENA_EDGE
         touched = getattr(self.robot, "touched", None)
         obj = touched() if callable(touched) else None
         if obj is not None:
@@ -161,6 +171,14 @@ class Rig:
         if self.client is not None:
             self.client.disconnect()
             self.client = None
+
+
+def outside_arena(points: np.ndarray, arena: np.ndarray) -> np.ndarray:
+    """(...) bool: is any of the points (..., M, 2) [m] outside its arena (..., 2) [0, W] x [0, H]?"""
+    w, h = arena[..., None, 0], arena[..., None, 1]
+    x, y = points[..., 0], points[..., 1]
+    out = ((x < 0.0) | (x > w) | (y < 0.0) | (y > h)).any(axis=-1)
+    return np.asarray(out)
 
 
 def body_points(footprint: np.ndarray, pose: Pose2) -> np.ndarray:

@@ -54,27 +54,32 @@ def test_same_seed_same_episode_other_seed_other_world():
     env.close()
 
 
-def test_reaching_the_goal_pays_one_plus_progress():
-    env = SonarNavEnv(robot="point", world=CORRIDOR, task=1)
+@pytest.mark.parametrize("gamma", [1.0, 0.9])
+def test_reaching_the_goal_pays_one_plus_the_start_potential(gamma):
+    env = SonarNavEnv(robot="point", world=CORRIDOR, task=1, gamma=gamma)
     env.reset(seed=0)
-    total, term = 0.0, False
-    for _ in range(10):
+    discounted, term = 0.0, False
+    for t in range(10):
         _, reward, term, trunc, info = env.step(0)  # straight at the goal, 0.6 m away
-        total += reward
+        discounted += gamma**t * reward
         if term:
             break
-    assert term and info["outcome"] == "success"
-    assert total == pytest.approx(1.0 + PROGRESS_REWARD * (0.6 - info["goal_distance"]), abs=1e-9)
+    assert term and info["outcome"] == "success" and info["is_success"] is True
+    # F = gamma Phi(s') - Phi(s), Phi = 0 at the end: the discounted shaping sums to -Phi(s0)
+    assert discounted == pytest.approx(gamma**t + PROGRESS_REWARD * 0.6, abs=1e-9)
 
 
-def test_contact_terminates_with_minus_one():
+def test_contact_terminates_with_minus_one_and_the_last_potential():
     env = SonarNavEnv(robot="point", world=CORRIDOR, task=0)
-    obs, _ = env.reset(seed=0)
+    obs, info = env.reset(seed=0)
     for _ in range(40):
+        before = info["goal_distance"]
         _, reward, term, trunc, info = env.step(0)
         if term:
             break
-    assert info["outcome"] == "collision" and reward < -0.9
+    assert info["outcome"] == "collision" and info["is_success"] is False
+    assert reward == pytest.approx(-1.0 + PROGRESS_REWARD * before, abs=1e-12)  # Phi = 0 at the end
+    assert info["hit"] == "box[0]"
 
 
 def test_context_units_follow_the_chosen_direction():

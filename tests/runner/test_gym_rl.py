@@ -1,0 +1,93 @@
+"""Issue 28: the world pool, the episode's outcome in info, per-env resets, the arena edge."""
+from __future__ import annotations
+
+import math
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+import bulletnav
+from bulletnav.core.world.model import Task, World
+from bulletnav.runner.gym_env import ENV_ID, SonarNavEnv
+from bulletnav.runner.gym_pool import pooled
+from bulletnav.runner.gym_vector import SonarNavVectorEnv
+
+OPEN = World("gym-open", (4.0, 4.0), tasks=(Task((0.3, 2.0, 0.0), (3.5, 2.0)),))  # no walls, no objects
+AWAY = 6  # the point robot's action 180 deg from the goal direction: west, out of OPEN
+
+
+def test_random_worlds_come_from_the_pool_and_are_built_once():
+    env = SonarNavEnv(robot="point", world_pool=3, pool_seed=100)
+    names = {env.reset(seed=s)[1]["world"] for s in range(12)}
+    assert names == {"random-100", "random-101", "random-102"}
+    assert pooled(101) is pooled(101)
+    fresh = SonarNavEnv(robot="point", world_pool=None)
+    assert int(fresh.reset(seed=0)[1]["world"].split("-")[1]) > 1000
+
+
+@pytest.mark.parametrize("kwargs, name", [({"world_pool": -1}, "world_pool"), ({"pool_seed": "0"}, "pool_seed"),
+                                          ({"gamma": 0.0}, "gamma"), ({"gamma": 1.5}, "gamma")])
+def test_bad_pool_and_gamma_are_refused_by_name(kwargs, name):
+    with pytest.raises(ValueError, match=f"SonarNavEnv: {name}:"):
+        SonarNavEnv(**kwargs)
+
+
+def test_leaving_the_arena_is_a_collision_with_the_arena_edge():
+    env = SonarNavEnv(robot="point", world=OPEN)
+    env.reset(seed=0)
+    infos = [env.step(AWAY) for _ in range(2)]
+    assert not infos[0][2] and infos[1][2]  # 0.1 m, then -0.1 m: out
+    assert infos[1][4]["outcome"] == "collision" and infos[1][4]["hit"] == "arena edge"
+    assert infos[1][1] == pytest.approx(-1.0 + 0.1 * 3.4, abs=1e-12)  # -1, and Phi(s) as it ended at 3.4 m
+    vec = SonarNavVectorEnv(2, robot="point", world=OPEN)
+    vec.reset(seed=0)
+    vec.step(np.full(2, AWAY))
+    _, reward, term, _, info = vec.step(np.array([AWAY, 0]))
+    assert term.tolist() == [True, False] and info["_outcome"].tolist() == [True, False]
+    assert info["outcome"][0] == "collision" and not info["is_success"][0]
+
+
+def test_the_episode_runner_ends_at_the_arena_edge_too():
+    class West:
+        def reset(self, task):
+            pass
+
+        def decide(self, obs):
+            return math.pi
+
+    config = bulletnav.EpisodeOptions(robot="point", sonar="ideal", max_steps=50)
+    result = bulletnav.run_episode(OPEN, navigator=West(), config=config)
+    assert (result.outcome, result.hit, result.to_json()["steps"]) == ("collision", "arena edge", 2)
+
+
+def test_vector_infos_and_per_env_resets_match_sync_vector_env():
+    kwargs = {"robot": "point", "world_pool": 4, "max_steps": 8}
+    envs = [gym.make_vec(ENV_ID, num_envs=3, vectorization_mode=m, **kwargs) for m in ("vector_entry_point", "sync")]
+    out = [e.reset(seed=5)[0] for e in envs]
+    rng, ends = np.random.default_rng(1), 0
+    for k in range(40):
+        act = rng.integers(0, 12, 3)
+        if k % 7 == 6:
+            mask = np.array([True, False, k % 2 == 0])
+            out = [e.reset(options={"reset_mask": mask.copy()})[0] for e in envs]
+        else:
+            steps = [e.step(act) for e in envs]
+            out = [s[0] for s in steps]
+            (_, nr, *_, ni), (_, sr, *_, si) = steps
+            np.testing.assert_allclose(nr, sr, rtol=0, atol=1e-12)
+            for key in ("_is_success", "is_success", "_outcome", "outcome"):
+                assert (key in ni) == (key in si) and np.array_equal(ni.get(key, []), si.get(key, []))
+            ends += int(ni.get("_outcome", np.zeros(3)).sum())
+        np.testing.assert_array_equal(out[0], out[1])
+    assert ends > 0
+
+
+def test_a_bad_reset_mask_is_refused_by_name():
+    env = SonarNavVectorEnv(2, robot="point", world_pool=2)
+    with pytest.raises(ValueError, match="reset_mask"):
+        env.reset(options={"reset_mask": np.array([True, False])})  # before a first full reset
+    env.reset(seed=0)
+    for bad in (np.array([False, False]), np.array([1, 0]), [True, False], np.ones(3, bool)):
+        with pytest.raises(ValueError, match=r"reset: options\['reset_mask'\]"):
+            env.reset(options={"reset_mask": bad})
