@@ -10,7 +10,7 @@ Options (keyword arguments of make): robot "point" | "tricycle"; dynamics
 or options={"world_seed": n}); world_pool (default 64), pool_seed (default
 0): random worlds are drawn from generate_world(pool_seed + k), k in
 [0, world_pool), each built once per process (runner/gym_pool.py; None or 0:
-a fresh world per reset, 160-270 ms each); task: a task index (None: drawn per
+a fresh world per reset, 40-270 ms each); task: a task index (None: drawn per
 reset); context: append the 12 context units (default True); pose "truth" |
 "odometry" (what the observation is computed from: the true pose, default,
 or the tricycle's dead reckoning, which drifts under PyBullet wheel slip, as

@@ -1,6 +1,6 @@
 """The Gym env's random worlds: a pool built once per seed range and reused.
 
-A new world per reset costs 160-270 ms (core/world/generate.generate_world),
+A new world per reset costs 40-270 ms (core/world/generate.generate_world),
 far more than a step, so by default a reset draws one of `world_pool` worlds
 (make(..., world_pool=64, pool_seed=0)): index k from the env's rng, the
 world generate_world(pool_seed + k), built on its first draw and then kept
