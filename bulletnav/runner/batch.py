@@ -39,14 +39,7 @@ from bulletnav.navigators.registry import build_navigator
 from bulletnav.nets.weights import NetWeights
 from bulletnav.runner.episode import run_constants, run_document
 from bulletnav.runner.options import EpisodeOptions
-from bulletnav.runner.rig import (
-    ARENA_EDGE,
-    body_points,
-    nearest_object,
-    outside_arena,
-    rig_config,
-    tricycle_footprint,
-)
+from bulletnav.runner.rig import body_points, nearest_object, rig_config, tricycle_footprint
 
 NAVIGATORS = ("reactive", "context")  # the net navigators the batch runs
 EVENTS = ("failure", "collision", "goal")  # a step's event code: none (the budget ends it), contact, goal
@@ -133,8 +126,6 @@ class BatchRunner:
         self.constant = run_constants(opts)  # the options and digest every run JSON carries
         self.centre = self.params.footprint_offset if self.tricycle else 0.0  # [m] ahead of the pose
         self.reach = float(np.hypot(self.footprint[:, 0] - self.centre, self.footprint[:, 1]).max())  # [m] from it
-        self.arena = np.array([[float(v) for v in w.arena] for w, _ in self.items]).reshape(-1, 2)
-        self.left = np.zeros(len(self.items), bool)  # ended by leaving the arena, touching nothing
 
     def runs(self, slots: int = 0) -> list[dict]:
         """Every item's run JSON, in item order (`slots`: as stream)."""
@@ -215,9 +206,6 @@ class BatchRunner:
         out = self.forward(inputs)
         self._act(f, out, world_bearing, distance)
         self._clearance(f)
-        outside = outside_arena(self._points(f), self.arena[f.rows]) & ~f.collided  # as Rig.left_arena
-        self.left[f.rows[outside]] = True
-        f.collided |= outside
         f.distance = libm.hypot(f.goal[:, 0] - f.pose[:, 0], f.goal[:, 1] - f.pose[:, 1])
         return np.where(f.collided, 1, np.where(f.distance <= self.tol, 2, 0))  # EVENTS
 
@@ -242,23 +230,16 @@ class BatchRunner:
             f.min_clear = np.minimum(f.min_clear, now)
             return
         c, s = np.cos(f.pose[:, 2]), np.sin(f.pose[:, 2])
+        pts = fixed.rotate(self.footprint[None], c[:, None], s[:, None]) + f.pose[:, None, :2]  # as the rig's
         anchor = f.pose[:, :2] + self.centre * np.stack([c, s], axis=1)  # the footprint's centre
-        f.min_clear = lower_clearance(f.shapes, anchor, self._points(f), self.reach, f.min_clear)
-
-    def _points(self, f: _Fleet) -> np.ndarray:
-        """(n, M, 2) the body's points in the world: the disc's centre, the tricycle's footprint."""
-        if not self.tricycle:
-            return f.pose[:, None, :2]
-        c, s = np.cos(f.pose[:, 2]), np.sin(f.pose[:, 2])
-        out: np.ndarray = fixed.rotate(self.footprint[None], c[:, None], s[:, None]) + f.pose[:, None, :2]
-        return out  # as the rig's body_points
+        f.min_clear = lower_clearance(f.shapes, anchor, pts, self.reach, f.min_clear)
 
     def _document(self, f: _Fleet, r: int, path: _PathBuffer, event: str) -> dict:
         i = int(f.rows[r])
         world, task_index = self.items[i]
         last = Pose2(*(float(v) for v in f.pose[r]))
-        hit = None if event != "collision" else ARENA_EDGE if self.left[i] else \
-            nearest_object(world, Shapes2D.from_world(world), body_points(self.footprint, last))  # as Rig.hit
+        hit = (nearest_object(world, Shapes2D.from_world(world), body_points(self.footprint, last))
+               if event == "collision" else None)  # as the rig names a kinematic contact
         return run_document(world, task_index, world.tasks[task_index], self.opts, path.of(i),
                             (last, last), [float(f.min_clear[r])], event, self.constant, hit)
 

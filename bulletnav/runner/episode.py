@@ -183,7 +183,7 @@ def _steps(rig: Rig, nav: Navigator, world: World, task: Task, opts: EpisodeOpti
 
 
 def _event(rig: Rig, goal, tol: float) -> str:
-    if rig.robot.in_collision() or rig.left_arena():  # leaving the arena (no walls) ends it too
+    if rig.robot.in_collision():
         return "collision"
     belief = rig.belief()
     if math.hypot(goal[0] - belief.x, goal[1] - belief.y) <= tol:

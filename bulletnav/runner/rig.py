@@ -147,7 +147,8 @@ class Rig:
         return body_points(self.footprint, self.robot.true_pose())
 
     def left_arena(self) -> bool:
-        """Is any point of the body outside the arena [0, W] x [0, H] (a world without walls)?"""
+        """Is any point of the body outside the arena [0, W] x [0, H] (a world without walls)?
+        The Gym env ends an episode there; the episode and batched runners do not (spec.md 7.3)."""
         if self.world is None:
             return False
         return bool(outside_arena(self._body_points(), np.asarray(self.world.arena, float)))

@@ -1,13 +1,10 @@
 """Issue 28: the world pool, the episode's outcome in info, per-env resets, the arena edge."""
 from __future__ import annotations
 
-import math
-
 import gymnasium as gym
 import numpy as np
 import pytest
 
-import bulletnav
 from bulletnav.core.world.model import Task, World
 from bulletnav.runner.gym_env import ENV_ID, SonarNavEnv
 from bulletnav.runner.gym_pool import pooled
@@ -48,19 +45,6 @@ def test_leaving_the_arena_is_a_collision_with_the_arena_edge():
     assert info["outcome"][0] == "collision" and not info["is_success"][0]
 
 
-def test_the_episode_runner_ends_at_the_arena_edge_too():
-    class West:
-        def reset(self, task):
-            pass
-
-        def decide(self, obs):
-            return math.pi
-
-    config = bulletnav.EpisodeOptions(robot="point", sonar="ideal", max_steps=50)
-    result = bulletnav.run_episode(OPEN, navigator=West(), config=config)
-    assert (result.outcome, result.hit, result.to_json()["steps"]) == ("collision", "arena edge", 2)
-
-
 def test_vector_infos_and_per_env_resets_match_sync_vector_env():
     kwargs = {"robot": "point", "world_pool": 4, "max_steps": 8}
     envs = [gym.make_vec(ENV_ID, num_envs=3, vectorization_mode=m, **kwargs) for m in ("vector_entry_point", "sync")]
@@ -91,3 +75,20 @@ def test_a_bad_reset_mask_is_refused_by_name():
     for bad in (np.array([False, False]), np.array([1, 0]), [True, False], np.ones(3, bool)):
         with pytest.raises(ValueError, match=r"reset: options\['reset_mask'\]"):
             env.reset(options={"reset_mask": bad})
+
+
+def test_the_tricycle_leaves_the_arena_at_the_same_step_native_and_sync():
+    east = World("gym-open-east", (4.0, 4.0), tasks=(Task((3.0, 2.0, 0.0), (0.6, 2.0)),))  # goal behind
+    envs = [gym.make_vec(ENV_ID, num_envs=2, vectorization_mode=m, robot="tricycle", world=east)
+            for m in ("vector_entry_point", "sync")]
+    for e in envs:
+        e.reset(seed=0)
+    straight = np.full(2, 3)  # steering 0: on east, out at x = 4 m
+    for _ in range(30):
+        (no, nr, nt, _, ni), (so, sr, st, _, si) = (e.step(straight) for e in envs)
+        np.testing.assert_array_equal(no, so)
+        np.testing.assert_array_equal(nt, st)
+        if nt.any():
+            break
+    assert nt.all() and list(ni["outcome"]) == list(si["outcome"]) == ["collision"] * 2
+    assert list(si["hit"]) == ["arena edge"] * 2
