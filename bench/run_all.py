@@ -129,6 +129,18 @@ def data_rows(text: str) -> list[Row]:
                 f"{m.group(1)} s cpu, {m.group(2)} s wall", "< 30 s")] if m else []
 
 
+def gym_rows(text: str) -> list[Row]:
+    """bench_gym_resets.py: | env | num_envs x steps | first reset cpu s | env-steps/s | episodes ended |"""
+    rows = []
+    for line in text.splitlines():
+        cells = [c.strip() for c in line.strip().strip("|").split("|")]
+        if len(cells) == 5 and cells[0] in ("vector_entry_point", "sync"):
+            rows.append(Row("Gym env-steps/s", f"random worlds, {cells[0]}, {cells[1]}", f"{cells[3]} cpu"))
+    m = re.search(rf"ratio native / sync: {NUM}x", text)
+    return rows + ([Row("Gym env-steps/s", "native (64 envs) / SyncVectorEnv (8 envs)", f"{m.group(1)}x",
+                        ">= 20x")] if m else [])
+
+
 @dataclass(frozen=True)
 class Script:
     name: str
@@ -145,6 +157,7 @@ SCRIPTS = [
     Script("bench_record.py", ("--lab", "--repeats", "0"), ("--lab", "--repeats", "0", "--navigator", "teacher"),
            record_rows),
     Script("bench_data.py", (), ("--sensor", "analytic"), data_rows),
+    Script("bench_gym_resets.py", (), ("--quick",), gym_rows),
 ]
 
 

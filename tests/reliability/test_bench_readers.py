@@ -76,3 +76,19 @@ def test_markdown_names_the_machine():
     text = run_all.markdown(run_all.sonar_rows(SONAR), info)
     assert info["cpu"] in text and f"{info['cores']} cores" in text
     assert text.count("\n| scan cost |") == 5
+
+
+GYM = """| env | num_envs x steps | first reset cpu s | env-steps/s | episodes ended |
+| --- | ---: | ---: | ---: | ---: |
+| vector_entry_point | 64 x 200 | 0.00 | 68,532 | 242 |
+| sync | 8 x 100 | 0.00 | 3,144 | 23 |
+ratio native / sync: 21.8x
+"""
+
+
+def test_the_gym_reader_takes_both_rates_and_the_ratio():
+    assert _values(run_all.gym_rows(GYM)) == [
+        ("Gym env-steps/s", "random worlds, vector_entry_point, 64 x 200", "68,532 cpu"),
+        ("Gym env-steps/s", "random worlds, sync, 8 x 100", "3,144 cpu"),
+        ("Gym env-steps/s", "native (64 envs) / SyncVectorEnv (8 envs)", "21.8x")]
+    assert run_all.gym_rows("something else entirely\n| a | b |\n") == []
