@@ -36,8 +36,9 @@ the learner's discount), so it speeds learning without changing which
 policies are best (function shaping). Truncated after the step budget of
 runner/options.py (4 x the direct route + 50 steps). The last step's info
 has outcome ("success" | "collision" | "failure") and is_success (bool).
-reset(seed=...) rebuilds the whole simulation (world, robot, sonar, PyBullet
-client) from that seed, so the same seed and actions give the same episode.
+reset(seed=...) rebuilds the whole simulation (robot, sonar, PyBullet client;
+the world drawn, a pooled one built once) from that seed, so the same seed
+and actions give the same episode.
 render_mode="rgb_array": render() returns a top-down (H, W, 3) uint8 frame of
 the world, the path so far, the last scan's 24 sector arcs and the robot
 (runner/gym_render.py, pure numpy); metadata["render_fps"] is the control
