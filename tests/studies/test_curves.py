@@ -41,6 +41,7 @@ def test_files_are_written_and_a_second_run_resumes(curve):
     assert {p.name: p.stat().st_mtime_ns for p in (out / "nets").iterdir()} == stamps  # not retrained
 
 
+@pytest.mark.slow  # a second quick study, ~50 s: the nets' and runs' bytes are checked in tests/reliability
 def test_same_seed_same_files_in_another_folder(curve, tmp_path):
     out, _ = curve
     run_curves(tmp_path, quick=True, workers=1, progress=False, nets=("context",))

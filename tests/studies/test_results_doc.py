@@ -35,10 +35,12 @@ def test_results_doc_holds_every_table_between_markers():
         assert len(re.findall(rf"<!-- bulletnav paper --table {number}: begin -->", text)) == 1, number
 
 
-def test_committed_table1_is_what_paper_markdown_gives(tmp_path, capfd):
+def test_committed_table2_is_what_paper_markdown_gives(tmp_path, capfd):
+    """Table 2 (300 batched point-robot runs, seconds); the full set, Table 1's training
+    included (about a minute), is the slow test below."""
     copy = tmp_path / "results.md"
     shutil.copyfile(RESULTS, copy)
-    assert cli(["paper", "--table", "1", "--markdown", copy, "--no-progress"]) == 0
+    assert cli(["paper", "--table", "2", "--markdown", copy, "--no-progress"]) == 0
     capfd.readouterr()
     assert copy.read_bytes() == RESULTS.read_bytes(), "docs/results.md: rerun `bulletnav paper --markdown`"
 

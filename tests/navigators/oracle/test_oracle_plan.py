@@ -9,7 +9,7 @@ from bulletnav.core.geometry import Pose2, Shapes2D, rect_collides, rect_corners
 from bulletnav.core.robot.kinematics import TricycleParams
 from bulletnav.navigators.oracle import oracle_feasible, oracle_plan
 from bulletnav.navigators.oracle.navigator import plan_for
-from bulletnav.navigators.oracle.plan import GOAL_REACHES
+from bulletnav.navigators.oracle.plan import GOAL_REACHES, PlanConfig
 from bulletnav.navigators.oracle.validity import SAFETY_MARGIN, Body, Validity
 
 TRICYCLE = Body(TricycleParams())
@@ -62,9 +62,10 @@ def test_the_tricycle_passes_the_0_9_m_gap_on_valid_states_only():
 
 
 def test_a_blocked_world_has_no_plan():
-    w = partition(gap=False)
-    assert not oracle_feasible(w, w.tasks[0], seed=0)
-    assert not oracle_feasible(w, w.tasks[0], robot="point", seed=0)
+    w = partition(gap=False)  # a tenth of the default budget: no budget finds a path here (~40 s -> 4 s)
+    small = PlanConfig(iterations=1000, max_iterations=2000)
+    assert not oracle_feasible(w, w.tasks[0], seed=0, config=small)
+    assert not oracle_feasible(w, w.tasks[0], robot="point", seed=0, config=small)
     w = partition()
     assert oracle_feasible(w, w.tasks[0], robot="point", seed=0)
     path = oracle_plan(w, w.tasks[0], robot="point", seed=0, point_radius=0.1)
