@@ -57,9 +57,13 @@ def test_a_straight_episode_is_the_straight_line():
     assert run["path_length"] == pytest.approx(4.0 - 0.3, abs=0.07)
 
 
-def test_the_partition_is_passed_and_a_blocked_one_fails_cleanly():
+def test_the_partition_is_passed():
     run = run_episode(partition(), 0, EpisodeOptions(**KINEMATIC)).run
     assert run["outcome"] == "success" and run["min_clearance"] > 0.02
+
+
+@pytest.mark.slow  # ~40 s: the planner spends its whole budget; test_oracle_plan checks the no-plan itself
+def test_a_blocked_partition_fails_cleanly():
     blocked = run_episode(partition(gap=False), 0, EpisodeOptions(**KINEMATIC, max_steps=20))
     assert blocked.outcome == "failure" and blocked.run["path_length"] == 0.0  # it never moved
 
